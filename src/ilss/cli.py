@@ -23,7 +23,8 @@ def _console():
     return Console(stderr=True)
 
 
-def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool) -> int:
+def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool,
+         base_dir: Path | None = None) -> int:
     from .progress import ProgressBar
     from .simulation import ResultsReporter, Simulation, SimulationUnstable
 
@@ -31,13 +32,18 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
     path = outdir / "results.nc"
     if path.exists() and not overwrite:
         raise ScenarioError(f"{path} exists: choose another output folder (-o) or pass --overwrite")
-    sim = Simulation(scenario, threads=threads)
+    sim = Simulation(scenario, threads=threads, base_dir=base_dir)
     sim.reporters.append(ResultsReporter(sim, path))
     if not quiet:
         conc = "" if sim.concentration != sim.concentration else f", concentration {sim.concentration:.3f}"
         con.print(f"[bold]{scenario.name}[/]: {sim.n} floes{conc}, dt = {sim.dt:.3g} s "
                   f"(contact duration {sim.timestep.contact_duration:.3g} s), {sim.threads} threads, "
                   f"{scenario.time.duration_s:g} s simulated -> {path}")
+        for b in sim.structures.bodies:
+            con.print(f"  structure [bold]{b.name}[/]: {len(b.mesh.triangles)} panels, motion {b.motion.kind}"
+                      + (f" at {b.motion.speed_m_s:g} m/s" if b.motion.kind == "constant" else ""))
+        if sim.removed:
+            con.print(f"  {sim.removed} floes that overlapped a structure were left out")
     try:
         if quiet:
             sim.run()
@@ -58,14 +64,34 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
         et, er = sim.kinetic_energy()
         con.print(f"done: t = {sim.time:.4g} s, {sim.step_count} steps, {sim.contacts} contacts, "
                   f"kinetic energy {et + er:.4g} J, {sim.rebuilds} neighbour-list builds")
+        _print_resistance(con, path)
     return 0
+
+
+def _print_resistance(con, path: Path) -> None:
+    """The ice resistance of each structure over its steady window, as a table."""
+    from rich.table import Table
+
+    from .loads import ice_resistance
+
+    rows = ice_resistance(path)
+    if not rows:
+        return
+    table = Table(title="Ice load along the heading (resistance = -mean Fx)")
+    for col in ("structure", "window [s]", "mean [kN]", "std [kN]", "peak [kN]", "window chosen"):
+        table.add_column(col)
+    for r in rows:
+        table.add_row(r.structure, f"{r.start_s:.1f}-{r.end_s:.1f}", f"{r.mean_N / 1e3:.2f}", f"{r.std_N / 1e3:.2f}",
+                      f"{r.peak_N / 1e3:.2f}", r.window)
+    con.print(table)
+    con.print(f"load time series: {', '.join(str(p) for p in sorted(path.parent.glob('loads_*.csv')))}")
 
 
 def _check(path: str) -> int:
     scenario = load_scenario(path)
     from .simulation import Simulation
 
-    sim = Simulation(scenario, threads=1)
+    sim = Simulation(scenario, threads=1, base_dir=Path(path).parent)
     print(f"{path}: valid; {sim.n} floes at concentration {sim.concentration:.3f}, dt = {sim.dt:.4g} s, "
           f"{int(round(scenario.time.duration_s / sim.dt))} steps")
     return 0
@@ -124,7 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.command == "run":
-            return _run(load_scenario(args.scenario), Path(args.output), args.threads, args.quiet, args.overwrite)
+            return _run(load_scenario(args.scenario), Path(args.output), args.threads, args.quiet, args.overwrite,
+                        Path(args.scenario).parent)
         if args.command == "demo":
             if args.list:
                 for name, text in builtin_scenarios().items():

@@ -111,6 +111,11 @@ class FloeSet:
     def n(self) -> int:
         return len(self.R)
 
+    def subset(self, keep: np.ndarray) -> FloeSet:
+        """The floes where keep (a boolean mask or index array) selects them."""
+        return FloeSet(*(np.ascontiguousarray(getattr(self, f)[keep]) for f in ("R", "r", "density", "x", "q", "v",
+                                                                                    "w")))
+
     @property
     def mass(self) -> np.ndarray:
         return self.density * volume(self.R, self.r)

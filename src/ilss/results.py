@@ -43,6 +43,32 @@ _SERIES = {
     "wall_force": (("sample", "wall", "xyz"), "N", "force of the ice on each wall"),
     "submerged_volume": (("sample",), "m3", "total submerged ice volume"),
 }
+# with structures
+_STRUCTURE_STATIC = {
+    "structure_vertices": (("vertex", "xyz"), "m", "structure mesh vertices at t = 0 (world frame)"),
+    "vertex_structure": (("vertex",), "1", "structure index of each vertex"),
+    "structure_triangles": (("panel", "corner"), "1", "vertex indices of each panel (triangle), outward normal"),
+    "panel_structure": (("panel",), "1", "structure index of each panel"),
+    "panel_area": (("panel",), "m2", "panel area"),
+    "panel_normal": (("panel", "xyz"), "1", "outward unit normal of each panel"),
+    "structure_reference_point": (("structure", "xyz"), "m", "moment reference point at t = 0 (world frame)"),
+    "structure_heading": (("structure",), "degree", "heading of the body x axis from +x towards +y"),
+}
+_STRUCTURE_FRAME = {
+    "structure_position": (("frame", "structure", "xyz"), "m", "body origin (world frame)"),
+    "structure_quaternion": (("frame", "structure", "quat"), "1", "body orientation quaternion (w, x, y, z)"),
+}
+_STRUCTURE_SERIES = {
+    "structure_force": (("sample", "structure", "xyz"), "N", "ice force on the structure, mean over the interval"),
+    "structure_moment": (("sample", "structure", "xyz"), "N m",
+                         "ice moment about the reference point, mean over the interval"),
+    "structure_force_peak": (("sample", "structure", "xyz"), "N",
+                             "ice force component of largest magnitude within the interval"),
+    "structure_contacts": (("sample", "structure"), "1", "floe-structure contacts, mean over the interval"),
+    "structure_speed": (("sample", "structure"), "m s-1", "speed along the heading"),
+    "structure_origin": (("sample", "structure", "xyz"), "m", "body origin (world frame)"),
+    "panel_normal_force": (("sample", "panel"), "N", "normal ice force on each panel, mean over the interval"),
+}
 
 
 class ResultsFile:
@@ -54,8 +80,13 @@ class ResultsFile:
         self._f = h5netcdf.File(self.path, "w")
         f = self._f
         n = sim.n
+        st = sim.structures
         f.dimensions.update({"floe": n, "xyz": 3, "quat": 4, "wall": sim.n_walls, "frame": None,
                              "sample": None})
+        variables = {**_STATIC, **_FRAME, **_SERIES}
+        if st.n:
+            f.dimensions.update({"structure": st.n, "panel": st.ntri, "vertex": len(st.vertices0), "corner": 3})
+            variables.update({**_STRUCTURE_STATIC, **_STRUCTURE_FRAME, **_STRUCTURE_SERIES})
         f.attrs.update({
             "title": f"ILSS-DEM results: {sim.scenario.name}",
             "Conventions": "CF-1.10",
@@ -63,8 +94,10 @@ class ResultsFile:
             "scenario": sim.scenario.to_toml(),
             "time_step_s": sim.dt,
             "status": "running",
+            "structure_names": ",".join(b.name for b in st.bodies),
+            "floes_removed_at_structures": sim.removed,
         })
-        for name, (dims, units, long) in {**_STATIC, **_FRAME, **_SERIES}.items():
+        for name, (dims, units, long) in variables.items():
             shape = tuple(f.dimensions[d].size or 1 for d in dims)
             # frames: one per chunk; samples: 1024 per chunk (not one HDF5 chunk per number)
             chunks = tuple((1 if d == "frame" else 1024) if f.dimensions[d].isunlimited() else max(s, 1)
@@ -78,6 +111,15 @@ class ResultsFile:
         f["diameter"][:] = 2 * (sim.R + sim.r)
         f["thickness"][:] = 2 * sim.r
         f["mass"][:] = sim.m
+        if st.n:
+            f["structure_vertices"][:] = st.vertices0
+            f["vertex_structure"][:] = np.repeat(np.arange(st.n), [len(b.mesh.vertices) for b in st.bodies])
+            f["structure_triangles"][:] = st.tri_vid
+            f["panel_structure"][:] = st.tri_body
+            f["panel_area"][:] = st.area
+            f["panel_normal"][:] = st.tri_n
+            f["structure_reference_point"][:] = st.ref0
+            f["structure_heading"][:] = [b.heading_deg for b in st.bodies]
         self.frames = 0
         self.samples = 0
         f.flush()
@@ -91,12 +133,20 @@ class ResultsFile:
         f["quaternion"][k] = sim.q
         f["velocity"][k] = sim.v
         f["angular_velocity"][k] = sim.w
+        st = sim.structures
+        if st.n:
+            f["structure_position"][k] = st.position + st.disp
+            half = np.radians([b.heading_deg for b in st.bodies]) / 2
+            f["structure_quaternion"][k] = np.column_stack([np.cos(half), 0 * half, 0 * half, np.sin(half)])
         f["frame_time"][k] = sim.time  # last: a frame with a time is complete
         self.frames += 1
         f.flush()
 
-    def write_sample(self, sim) -> None:
-        """Append one time-series sample (energies, contacts, wall forces)."""
+    def write_sample(self, sim, loads=None) -> None:
+        """Append one time-series sample (energies, contacts, wall forces, structure loads).
+
+        loads = (mean load (B, 7), mean panel force (T,), peak force (B, 3)) over the interval.
+        """
         f = self._f
         k = self.samples
         f.resize_dimension("sample", k + 1)
@@ -111,6 +161,16 @@ class ResultsFile:
         if sim.n_walls:
             f["wall_force"][k] = sim.wall_loads()
         f["submerged_volume"][k] = float(np.sum(sim.vsub))
+        st = sim.structures
+        if st.n and loads is not None:
+            mean, panel, peak = loads
+            f["structure_force"][k] = mean[:, :3]
+            f["structure_moment"][k] = mean[:, 3:6]
+            f["structure_force_peak"][k] = peak
+            f["structure_contacts"][k] = mean[:, 6]
+            f["structure_speed"][k] = st.speed
+            f["structure_origin"][k] = st.position + st.disp
+            f["panel_normal_force"][k] = panel
         f["time"][k] = sim.time  # last: a sample with a time is complete
         self.samples += 1
         f.flush()

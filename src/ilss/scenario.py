@@ -233,6 +233,166 @@ class Guard(_Section):
     )
 
 
+class IcebreakerShape(_Section):
+    """The built-in parametric icebreaker hull (body frame: x forward, origin at midship, z = 0 at the waterline)."""
+
+    kind: Literal["icebreaker"] = "icebreaker"
+    length_m: float = Field(167.0, gt=1, le=500, description="Length between perpendiculars [m].")
+    beam_m: float = Field(22.6, gt=0.2, le=100, description="Waterline beam [m].")
+    draught_m: float = Field(9.0, gt=0.1, le=40, description="Design draught [m].")
+    depth_m: float = Field(13.5, gt=0.2, le=60, description="Moulded depth, keel to deck [m]; above the draught.")
+    stem_angle_deg: float = Field(25.0, gt=5, lt=90, description="Angle of the stem to the waterline [deg].")
+    entrance_angle_deg: float = Field(30.0, gt=5, lt=80, description="Waterline half-angle at the stem [deg].")
+    flare_deg: float = Field(25.0, ge=0, lt=70, description="Bow side flare from the vertical at the waterline [deg].")
+    waterline_spacing_m: float | None = Field(
+        None, gt=0, description="Mesh spacing in the band around the waterline [m]; default: length/150.")
+
+    @model_validator(mode="after")
+    def _deeper_than_draught(self) -> IcebreakerShape:
+        if self.depth_m <= self.draught_m:
+            raise ValueError("depth_m must exceed draught_m (the deck is above the waterline)")
+        return self
+
+
+class ConeShape(_Section):
+    """A conical structure with its neck: upward-breaking (narrows upward) or downward-breaking."""
+
+    kind: Literal["cone"] = "cone"
+    waterline_diameter_m: float = Field(4.0, gt=0, le=200, description="Cone diameter at z = 0 [m].")
+    slope_deg: float = Field(60.0, gt=10, lt=90, description="Cone surface angle to the horizontal [deg].")
+    upward: bool = Field(True, description="Upward-breaking (true) or downward-breaking (false) cone.")
+    cone_height_m: float = Field(3.0, gt=0, description="Height of the conical part, centred on z = 0 [m].")
+    neck_diameter_m: float | None = Field(None, gt=0, description="Neck diameter [m]; default: the cone's top.")
+    neck_height_m: float = Field(5.0, ge=0, description="Height of the cylindrical neck above the cone [m].")
+    base_depth_m: float | None = Field(None, gt=0, description="Depth of the cylindrical base below [m].")
+    segments: int = Field(64, ge=8, le=1024, description="Facets around the axis.")
+
+
+class PileShape(_Section):
+    """A vertical circular pile."""
+
+    kind: Literal["pile"] = "pile"
+    diameter_m: float = Field(2.0, gt=0, le=200, description="Pile diameter [m].")
+    bottom_z_m: float = Field(-10.0, description="Bottom of the pile [m].")
+    top_z_m: float = Field(5.0, description="Top of the pile [m].")
+    segments: int = Field(64, ge=8, le=1024, description="Facets around the axis.")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> PileShape:
+        if self.top_z_m <= self.bottom_z_m:
+            raise ValueError("top_z_m must be above bottom_z_m")
+        return self
+
+
+class MultiLegShape(_Section):
+    """A multi-leg structure (jacket): vertical piles at given plan positions."""
+
+    kind: Literal["multi_leg"] = "multi_leg"
+    leg_positions_m: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
+        [[-10.0, -10.0], [10.0, -10.0], [10.0, 10.0], [-10.0, 10.0]], min_length=1,
+        description="Plan positions (x, y) of the legs in the body frame [m].")
+    diameter_m: float = Field(2.0, gt=0, le=100, description="Leg diameter [m].")
+    bottom_z_m: float = Field(-10.0, description="Bottom of the legs [m].")
+    top_z_m: float = Field(5.0, description="Top of the legs [m].")
+    segments: int = Field(48, ge=8, le=1024, description="Facets around each leg.")
+
+
+class PlateShape(_Section):
+    """An inclined plate (a thin slab) sloping up in +x; its upper face crosses z = 0 at x = 0."""
+
+    kind: Literal["plate"] = "plate"
+    width_m: float = Field(10.0, gt=0, description="Width across y [m].")
+    length_m: float = Field(8.0, gt=0, description="Length along the slope [m].")
+    thickness_m: float = Field(0.5, gt=0, description="Slab thickness [m].")
+    angle_deg: float = Field(30.0, gt=0, lt=90, description="Slope to the horizontal [deg].")
+
+
+class TankShape(_Section):
+    """Tank or channel side walls (closed boxes outside the rectangle, inner faces on its sides)."""
+
+    kind: Literal["tank"] = "tank"
+    x_min: float = Field(description="Inner face of the aft end wall / start of the side walls [m].")
+    x_max: float = Field(description="Inner face of the far end wall / end of the side walls [m].")
+    y_min: float = Field(description="Inner face of the starboard wall [m].")
+    y_max: float = Field(description="Inner face of the port wall [m].")
+    z_min: float = Field(-5.0, description="Bottom of the walls [m].")
+    z_max: float = Field(5.0, description="Top of the walls [m].")
+    thickness_m: float = Field(1.0, gt=0, description="Wall thickness [m].")
+    ends: bool = Field(False, description="Also close the tank with end walls at x_min and x_max.")
+
+
+class MeshFileShape(_Section):
+    """A triangle mesh from a file: the ILSS hull file (.txt/.dat/.hull), STL, OBJ or PLY."""
+
+    kind: Literal["file"] = "file"
+    path: str = Field(description="Mesh file; a relative path is relative to the scenario file.")
+    triangles_path: str | None = Field(None, description="ILSS hull files only: triangles in a second file.")
+    scale: float = Field(1.0, gt=0, description="Factor from file units to metres (e.g. 0.001 for mm).")
+
+
+Shape = Annotated[IcebreakerShape | ConeShape | PileShape | MultiLegShape | PlateShape | TankShape | MeshFileShape,
+                  Field(discriminator="kind")]
+
+
+class Motion(_Section):
+    """How a structure moves: fixed, at a prescribed speed, or self-propelled in surge along its heading."""
+
+    kind: Literal["fixed", "constant", "series", "self_propelled"] = Field(
+        "fixed", description="fixed: at rest; constant: speed_m_s along the heading; series: speed from the "
+        "table times_s/speeds_m_s (linear between points, held after the last); self_propelled: surge from "
+        "(M + m_a) du/dt = T(u) - R_ow(u) - R_ice (Juva & Riska 2002 thrust curve).")
+    speed_m_s: float = Field(0.0, ge=-20, le=20, description="Speed along the heading (constant; initial "
+                             "speed for self_propelled) [m/s].")
+    times_s: list[float] = Field(default_factory=list, description="series: sample times, increasing [s].")
+    speeds_m_s: list[float] = Field(default_factory=list, description="series: speeds at those times [m/s].")
+    mass_kg: float | None = Field(None, gt=0, description="self_propelled: ship mass [kg]; default: displacement "
+                                  "rho_w x submerged hull volume.")
+    added_mass_fraction: float = Field(0.05, ge=0, le=1, description="self_propelled: surge added mass / mass [-].")
+    bollard_pull_N: float = Field(0.0, ge=0, description="self_propelled: bollard pull T_B [N].")
+    open_water_speed_m_s: float = Field(8.0, gt=0, description="self_propelled: open-water speed v_ow [m/s], "
+                                        "T = T_B (1 - u/(3 v_ow) - 2/3 (u/v_ow)^2).")
+    resistance_coefficient: float = Field(0.0, ge=0, description="self_propelled: open-water resistance "
+                                          "coefficient C_T, R_ow = 1/2 rho_w S C_T u^2 [-].")
+    wetted_surface_m2: float | None = Field(None, gt=0, description="self_propelled: wetted surface S [m^2]; "
+                                            "default: hull area below the waterline.")
+
+    @model_validator(mode="after")
+    def _table(self) -> Motion:
+        if self.kind == "series":
+            if len(self.times_s) < 1 or len(self.times_s) != len(self.speeds_m_s):
+                raise ValueError("series needs times_s and speeds_m_s of the same length (at least 1)")
+            if any(b <= a for a, b in zip(self.times_s, self.times_s[1:])):
+                raise ValueError("times_s must increase")
+        elif self.times_s or self.speeds_m_s:
+            raise ValueError("times_s and speeds_m_s belong to kind = 'series'")
+        return self
+
+
+class Structure(_Section):
+    """A rigid structure: a triangle mesh placed in the domain, fixed or moving."""
+
+    name: str = Field("structure", pattern=r"^[A-Za-z0-9_.-]+$", description="Name (used in file names).")
+    shape: Shape = Field(default_factory=IcebreakerShape, description="The geometry; `kind` selects one of "
+                         "icebreaker, cone, pile, multi_leg, plate, tank, file.")
+    position_m: Vector3 = Field([0.0, 0.0, 0.0], description="Position of the body origin at t = 0 [m].")
+    heading_deg: float = Field(0.0, description="Heading: the body x axis, from +x towards +y [deg].")
+    reference_point_m: Vector3 = Field([0.0, 0.0, 0.0], description="Point (body frame) about which moments "
+                                       "are reported [m].")
+    motion: Motion = Field(default_factory=Motion)
+    friction: float | None = Field(None, ge=0, le=2, description="Ice-structure friction [-]; default: "
+                                   "contact.friction_ice_structure.")
+    repair: bool = Field(True, description="Repair mesh defects (with a warning) instead of refusing the mesh.")
+
+
+class Loads(_Section):
+    """How structure loads are summarised."""
+
+    steady_start_s: float | None = Field(
+        None, ge=0, description="Start of the steady window for the ice resistance [s]; default: when the "
+        "whole structure is inside the ice field's extent (a ship fully in the ice), else the second half.")
+    pressure_window_s: float = Field(0.1, gt=0, description="Window of the time-averaged panel pressure [s].")
+
+
 class Scenario(_Section):
     """A complete ILSS-DEM scenario (SI units; z up, calm water surface at z = 0)."""
 
@@ -247,6 +407,8 @@ class Scenario(_Section):
     time: Time = Field(default_factory=Time)
     output: Output = Field(default_factory=Output)
     guard: Guard = Field(default_factory=Guard)
+    structures: list[Structure] = Field(default_factory=list, description="Ships and offshore structures.")
+    loads: Loads = Field(default_factory=Loads)
 
     @model_validator(mode="after")
     def _region_inside(self) -> Scenario:
@@ -256,6 +418,9 @@ class Scenario(_Section):
             dlo, dhi = getattr(d, f"{a}_min"), getattr(d, f"{a}_max")
             if (lo is not None and lo < dlo) or (hi is not None and hi > dhi):
                 raise ValueError(f"ice.region must lie inside the domain in {a} ([{dlo:g}, {dhi:g}] m)")
+        names = [st.name for st in self.structures]
+        if len(set(names)) != len(names):
+            raise ValueError(f"structure names must be unique, got {names}")
         return self
 
     def to_toml(self) -> str:
@@ -264,42 +429,65 @@ class Scenario(_Section):
 
 
 def _key_line(text: str, loc: tuple) -> int | None:
-    """1-based line of the TOML key at ``loc`` (e.g. ('ice', 'diameter', 'mean_m')), if found."""
-    names = [p for p in loc if isinstance(p, str)]
-    if not names:
+    """1-based line of the TOML key at ``loc`` (e.g. ('structures', 1, 'shape', 'kind')), if found.
+
+    Arrays of tables ([[structures]]) are counted, so an index in ``loc`` picks the right table.
+    """
+    last = max((k for k, p in enumerate(loc) if isinstance(p, str)), default=-1)
+    target = list(loc[:last + 1])
+    if not target:
         return None
-    current: list[str] = []
+    counts: dict[tuple, int] = {}
+    current: list = []
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
-        header = re.fullmatch(r"\[\[?\s*([^\]]+?)\s*\]\]?", line)
+        header = re.fullmatch(r"(\[\[?)\s*([^\]]+?)\s*\]\]?", line)
         if header:
-            current = [p.strip().strip('"') for p in header.group(1).split(".")]
-            if current == names:
+            names = [p.strip().strip('"') for p in header.group(2).split(".")]
+            if header.group(1) == "[[":
+                counts[tuple(names)] = counts.get(tuple(names), -1) + 1
+            current = []
+            for k, name in enumerate(names):
+                current.append(name)
+                if tuple(names[:k + 1]) in counts:
+                    current.append(counts[tuple(names[:k + 1])])
+            if current == target or current[:-1] == target and isinstance(current[-1], int):
                 return number
             continue
         m = re.match(r"([A-Za-z0-9_.\"-]+)\s*=", line)
-        if m and current + [p.strip('"') for p in m.group(1).split(".")] == names:
+        if m and (current + [p.strip('"') for p in m.group(1).split(".")])[:len(target)] == target:
             return number
-    return None
+    # a key inside an inline table: report the line of the table
+    return _key_line(text, tuple(target[:-1])) if len(target) > 1 else None
+
+
+def _models(annotation) -> list[type[BaseModel]]:
+    """The pydantic models inside an annotation (through Annotated, unions and lists)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in typing.get_args(annotation) for m in _models(arg)]
 
 
 def _field_path(loc: tuple) -> tuple:
-    """The part of a pydantic error location that names fields (drops union-branch tags like 'float')."""
-    model: type[BaseModel] | None = Scenario
+    """The part of a pydantic error location that names fields (drops union-branch tags like 'float' or 'cone')."""
+    models: list[type[BaseModel]] = [Scenario]
     out = []
     for part in loc:
         if isinstance(part, int):
             out.append(part)
             continue
-        if model is None or part not in model.model_fields:
-            if model is None and not out:
+        owner = next((m for m in models if part in m.model_fields), None)
+        if owner is None:
+            # a discriminated-union tag: the branch whose kind is this value
+            branch = [m for m in models if "kind" in m.model_fields and m.model_fields["kind"].default == part]
+            if branch:
+                models = branch
+                continue
+            if not out:
                 out.append(part)
             break
         out.append(part)
-        ann = model.model_fields[part].annotation
-        model = next((a for a in (ann, *typing.get_args(ann), *(b for a in typing.get_args(ann)
-                                                              for b in typing.get_args(a)))
-                      if isinstance(a, type) and issubclass(a, BaseModel)), None)
+        models = _models(owner.model_fields[part].annotation)
     return tuple(out)
 
 
@@ -307,7 +495,8 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
     grouped: dict[tuple, list] = {}
     for e in err.errors():
         loc = tuple(e["loc"])
-        grouped.setdefault(loc if e["type"] == "extra_forbidden" else _field_path(loc), []).append(e)
+        key = _field_path(loc[:-1]) + loc[-1:] if e["type"] == "extra_forbidden" else _field_path(loc)
+        grouped.setdefault(key, []).append(e)
     lines = []
     for loc, errs in grouped.items():
         key = ".".join(str(p) for p in loc) or "(top level)"
@@ -318,7 +507,7 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
                 where = f"{source}, line {line}"
         first = errs[0]
         if first["type"] == "extra_forbidden":
-            msg = f"unknown key; allowed keys here: {', '.join(_allowed_keys(loc[:-1]))}"
+            msg = f"unknown key; allowed keys here: {', '.join(_allowed_keys(tuple(first['loc'][:-1])))}"
         else:
             msg = " or ".join(dict.fromkeys(e["msg"].removeprefix("Value error, ") for e in errs))
         value = first.get("input")
@@ -328,22 +517,19 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
 
 
 def _allowed_keys(loc: tuple) -> list[str]:
-    model: type[BaseModel] = Scenario
+    models: list[type[BaseModel]] = [Scenario]
     for part in loc:
         if not isinstance(part, str):
             continue
-        ann = model.model_fields[part].annotation
-        sub = getattr(ann, "__args__", (ann,))
-        inner = next((a for a in sub if isinstance(a, type) and issubclass(a, BaseModel)), None)
-        if inner is None:
-            inner = next(
-                (b for a in sub for b in getattr(a, "__args__", ()) if isinstance(b, type)
-                 and issubclass(b, BaseModel)), None
-            )
-        if inner is None:
+        owner = next((m for m in models if part in m.model_fields), None)
+        if owner is None:
+            models = [m for m in models if "kind" in m.model_fields and m.model_fields["kind"].default == part]
+            continue
+        inner = _models(owner.model_fields[part].annotation)
+        if not inner:
             break
-        model = inner
-    return sorted(model.model_fields)
+        models = inner
+    return sorted({k for m in models for k in m.model_fields})
 
 
 def scenario_from_dict(data: dict, source: str = "<scenario>", text: str | None = None) -> Scenario:

@@ -7,17 +7,12 @@ import typing
 
 from pydantic import BaseModel
 
-from .scenario import Scenario
+from .scenario import Scenario, _models
 
 
-def _submodel(annotation) -> type[BaseModel] | None:
-    for a in (annotation, *typing.get_args(annotation)):
-        if isinstance(a, type) and issubclass(a, BaseModel):
-            return a
-        for b in typing.get_args(a):
-            if isinstance(b, type) and issubclass(b, BaseModel):
-                return b
-    return None
+def _submodels(annotation) -> list[type[BaseModel]]:
+    """The models of a field: one for a table, several for a union selected by `kind`."""
+    return _models(annotation)
 
 
 def _type_name(annotation) -> str:
@@ -35,13 +30,14 @@ def _limits(field) -> str:
     return ", ".join(parts)
 
 
-def _table(model: type[BaseModel], prefix: str, out: list[str]) -> None:
+def _table(model: type[BaseModel], prefix: str, out: list[str], variant: bool = False) -> None:
     rows, subs = [], []
     for name, field in model.model_fields.items():
-        sub = _submodel(field.annotation)
+        models = _submodels(field.annotation)
+        sub = models[0] if models else None
         is_list = typing.get_origin(field.annotation) is list
         if sub is not None and not is_list:
-            subs.append((name, sub))
+            subs.extend((name, m, len(models) > 1) for m in models)
             continue
         default = field.default_factory() if field.default_factory is not None else field.default
         if isinstance(default, list) and default and isinstance(default[0], BaseModel):
@@ -55,18 +51,20 @@ def _table(model: type[BaseModel], prefix: str, out: list[str]) -> None:
         rows.append(f"| `{name}` | {kind} | {shown if field.is_required() else f'`{shown}`'} | "
                     f"{_limits(field)} | {desc} |")
     title = f"[{prefix.rstrip('.')}]" if prefix else "top level"
+    if variant:
+        title += f" with kind = \"{model.model_fields['kind'].default}\""
     out.append(f"## {title}\n")
     out.append((model.__doc__ or "").strip() + "\n")
     if rows:
         out.append("| key | type | default | allowed | meaning |\n|---|---|---|---|---|")
         out.extend(rows)
         out.append("")
-    for name, sub in subs:
-        _table(sub, f"{prefix}{name}.", out)
+    for name, sub, variant in subs:
+        _table(sub, f"{prefix}{name}.", out, variant)
     for name, field in model.model_fields.items():
-        sub = _submodel(field.annotation)
-        if sub is not None and typing.get_origin(field.annotation) is list:
-            _table(sub, f"{prefix}{name}.", out)
+        models = _submodels(field.annotation)
+        if models and typing.get_origin(field.annotation) is list:
+            _table(models[0], f"{prefix}{name}.", out)
 
 
 def scenario_reference() -> str:

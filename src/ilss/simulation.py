@@ -14,13 +14,16 @@ from __future__ import annotations
 import math
 import time as wallclock
 from dataclasses import dataclass
+from pathlib import Path
 
 import numba
 import numpy as np
 
 from .floes import FloeSet, airy_wave, generate_ice_field, inertia, volume
 from .kernels import contact, grid, hydro, integrate
+from .kernels import structure as kstructure
 from .scenario import Scenario, ScenarioError
+from .structures import Body, StructureSet, build_bodies, clear_of_structures
 
 
 class SimulationUnstable(RuntimeError):
@@ -56,10 +59,17 @@ class Simulation:
     MAX_CHUNKS = 4
 
     def __init__(self, scenario: Scenario, floes: FloeSet | None = None, threads: int | None = None,
-                 skin: float | None = None) -> None:
+                 skin: float | None = None, bodies: list[Body] | None = None, base_dir=None) -> None:
+        """bodies default to the scenario's structures (mesh files relative to base_dir); generated ice
+        fields lose the floes that overlap a structure or lie inside it (self.removed counts them)."""
         self.scenario = sc = scenario
+        if bodies is None:
+            bodies = build_bodies(sc, base_dir)
+        self.removed = 0
         if floes is None:
             floes, self.concentration = generate_ice_field(sc)
+            if bodies:
+                floes, self.removed = clear_of_structures(floes, bodies)
         else:
             self.concentration = float("nan")
         cores = numba.config.NUMBA_NUM_THREADS
@@ -100,6 +110,7 @@ class Simulation:
         self.zeta = contact.damping_ratio(c.restitution) if c.damping_ratio is None else c.damping_ratio
         self.zeta_wall = (contact.damping_ratio(c.structure_restitution or c.restitution)
                           if c.structure_damping_ratio is None else c.structure_damping_ratio)
+        self.has_structures = bool(bodies)
         self.timestep = self._choose_dt()
         self.dt = self.timestep.dt
         # boundaries
@@ -160,11 +171,18 @@ class Simulation:
         self.time = 0.0
         self.step_count = 0
         self.reporters: list = []
+        # structures
+        self.structures = StructureSet(bodies, sc, self.skin, float(rb.max()))
+        st = self.structures
+        self.slots = np.zeros((n, kstructure.SLOTS, kstructure.SLOT_WIDTH))
+        self.slots[:, :, 6] = -1.0
+        self.structure_force = np.zeros((n, 3))  # force of the structures on each floe [N]
+        self.bbuf = np.zeros((self.nchunks, st.n, 7))
+        self.pbuf = np.zeros((self.nchunks, st.ntri))
+        self.structure_stats = np.zeros((self.nchunks, 4))
+        self.bzeta = np.full(st.n, self.zeta_wall)
         integrate.wrap_periodic(self.x, self.lo, self.box, self.periodic)
-        self._rebuild()
-        integrate.start_forces(self.force, self.torque, self.m, sc.gravity_m_s2)
-        self._forces(spring_dt=0.0)
-        self._add_pair_chunks()
+        self.refresh_forces()
 
     # -- set-up -----------------------------------------------------------------
     def _check_periodic_waves(self) -> None:
@@ -195,7 +213,7 @@ class Simulation:
         kmax = float(self.kf.max())
         tc_pair = contact_duration(kmax, 0.5 * mmin, self.zeta)
         tc = tc_pair
-        if sc.domain.walls:
+        if sc.domain.walls or self.has_structures:
             tc = min(tc, contact_duration(sc.contact.structure_stiffness_factor * kmax, mmin, self.zeta_wall))
         limit = tc / self.MIN_STEPS_PER_CONTACT
         suggested = tc / sc.time.steps_per_contact
@@ -221,6 +239,17 @@ class Simulation:
         self.pi, self.pj, self.row_start, self.hist = pi, pj, row_start, hist
         self.x_ref = self.x.copy()
         self.rebuilds += 1
+        st = self.structures
+        if st.n:
+            self.s_floes, self.s_start, self.s_tri = kstructure.build_candidates(
+                self.x, self.rb + self.skin, st.disp, st.glo, st.gsize, st.gn, st.goff, st.cell_start,
+                st.cell_tri, st.tri0, st.tri_lo, st.tri_hi)
+            k = len(self.s_tri)
+            self.s_gap = np.empty(k)
+            self.s_feat = np.empty(k, dtype=np.int64)
+            self.s_data = np.empty((k, 6))
+            self.structure_force[:] = 0.0
+            st.mark_rebuilt()
 
     def _add_pair_chunks(self) -> None:
         """force/torque += the pair chunks over their floe ranges (done inside kick() during a step)."""
@@ -249,23 +278,53 @@ class Simulation:
                                 self.wall_p, self.wall_n, self.wall_mu, c.structure_stiffness_factor,
                                 c.tangential_ratio, self.zeta_wall, dt, self.wall_hist, self.force, self.torque,
                                 self.wall_force, self.wall_stats)
+        st = self.structures
+        if st.n:
+            kstructure.structure_forces(
+                self.s_floes, self.s_start, self.s_tri, st.tri0, st.tri_n, st.tri_body, st.tri_nbr, st.tri_vid,
+                st.disp, st.vel, st.ref, st.factor, st.friction, self.bzeta, self.x, self.v, self.w, self.nrm,
+                self.R, self.r, self.props[:, 2], self.kf, c.tangential_ratio, dt, self.slots, self.s_gap,
+                self.s_feat, self.s_data, self.force, self.torque, self.structure_force, self.bbuf, self.pbuf,
+                self.structure_stats)
+            kstructure.reduce_loads(self.bbuf, self.pbuf, st.load, st.panel, st.load_sum, st.panel_sum, st.peak,
+                                    st.impulse, dt)
+            st.steps_summed += 1
         contact.pair_forces(self.pi, self.pj, self.hist, self.x, self.v, self.w, self.nrm, self.props,
                             self.box, self.periodic, c.tangential_ratio, self.zeta, c.friction_ice_ice, dt,
                             self.fbuf, self.tbuf, self.crange, self.pair_stats)
+
+    def refresh_forces(self) -> None:
+        """Recompute every force at the current state without advancing (after editing x, q or v by hand).
+
+        Rebuilds the neighbour lists and evaluates the forces with no spring growth, as at start-up.
+        """
+        integrate.update_normals(self.q, self.nrm)
+        self._rebuild()
+        integrate.start_forces(self.force, self.torque, self.m, self.scenario.gravity_m_s2)
+        self._forces(spring_dt=0.0)
+        self._add_pair_chunks()
 
     def step(self, n: int = 1) -> None:
         """Advance n time steps (no reporters called, no guard: see run())."""
         numba.set_num_threads(self.threads)  # per calling thread in Numba: set it for this simulation
         g = self.scenario.gravity_m_s2
+        st = self.structures
         for _ in range(n):
             moved = integrate.kick_drift(self.x, self.v, self.L, self.w, self.q, self.nrm, self.force,
                                          self.torque, self.m, self.madd, self.inv_ia, self.inv_id, self.disk,
                                          self.dt, g, self.x_ref, self.box, self.periodic)
+            body_moved = 0.0
+            if st.n:
+                st.half_kick(self.dt)
+                body_moved = st.drift(self.time, self.dt)
             self.step_count += 1
             self.time = self.step_count * self.dt
-            if moved > 0.5 * self.skin:
+            # floe pairs need relative motion below the skin; floe-structure pairs too
+            if moved > 0.5 * self.skin or moved + body_moved > self.skin:
                 self._rebuild()
             self._forces()
+            if st.n:
+                st.half_kick(self.dt)
             integrate.kick(self.v, self.L, self.w, self.nrm, self.force, self.torque, self.fbuf, self.tbuf,
                            self.crange, self.m, self.madd, self.inv_ia, self.inv_id, self.dt)
 
@@ -280,6 +339,11 @@ class Simulation:
         return int(self.pair_stats[:, 2].sum())
 
     @property
+    def structure_contacts(self) -> int:
+        """Floe-structure contacts in the last step (one per touched surface feature)."""
+        return int(self.structure_stats[:, 0].sum())
+
+    @property
     def wall_contacts(self) -> int:
         return int(self.wall_stats[:, 0].sum()) if self.n_walls else 0
 
@@ -287,6 +351,7 @@ class Simulation:
         """Start a new window for max_overlap_fraction (run() does this after each guard check)."""
         self.pair_stats[:, 1] = 0.0
         self.wall_stats[:, 1] = 0.0
+        self.structure_stats[:, 1] = 0.0
 
     @property
     def max_overlap_fraction(self) -> float:
@@ -294,6 +359,8 @@ class Simulation:
         worst = float(self.pair_stats[:, 1].max())
         if self.n_walls:
             worst = max(worst, float(self.wall_stats[:, 1].max()))
+        if self.structures.n:
+            worst = max(worst, float(self.structure_stats[:, 1].max()))
         return worst
 
     def kinetic_energy(self) -> tuple[float, float]:
@@ -398,13 +465,39 @@ class ResultsReporter:
         self.series_every = max(1, round(series / sim.dt))
         self.every = math.gcd(self.frame_every, self.series_every)
         self.file = ResultsFile(path, sim)
+        self.csv = [LoadsCsv(Path(path).parent / f"loads_{b.name}.csv") for b in sim.structures.bodies]
 
     def report(self, sim: Simulation) -> None:
         if sim.step_count % self.series_every == 0:
-            self.file.write_sample(sim)
+            loads = sim.structures.take_interval() if sim.structures.n else None
+            self.file.write_sample(sim, loads)
+            for k, csv in enumerate(self.csv):
+                csv.write(sim.time, loads[0][k])
             sim.reset_overlap()  # the next sample reports the largest overlap of its own interval
         if sim.step_count % self.frame_every == 0:
             self.file.write_frame(sim)
 
     def close(self, status: str) -> None:
         self.file.close(status)
+        for csv in self.csv:
+            csv.close()
+
+
+class LoadsCsv:
+    """One structure's load time series as CSV: interval means at each series sample, flushed per line."""
+
+    HEADER = "time_s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,contacts"
+
+    def __init__(self, path) -> None:
+        self.path = Path(path)
+        self._f = self.path.open("w", encoding="utf-8")
+        self._f.write(self.HEADER + "\n")
+
+    def write(self, time: float, load: np.ndarray) -> None:
+        """load = (Fx, Fy, Fz, Mx, My, Mz, contacts) [N, N m, -]."""
+        self._f.write(f"{time:.9g}," + ",".join(f"{v:.9g}" for v in load) + "\n")
+        self._f.flush()
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()

@@ -1,0 +1,112 @@
+"""Ice loads on structures from a results file: ice resistance over the steady window, panel pressures.
+
+Ice resistance is the time average of the longitudinal ice force on the ship (Hu & Zhou 2015,
+IJNAOE 7:626): R_ice = -<F . e_heading> over the steady window, here with its standard deviation
+and its peak. Panel pressure p_k = F_n,k / A_k, averaged over a moving window of
+loads.pressure_window_s (0.05-0.2 s is usual for local ice pressure).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from .scenario import parse_scenario
+
+
+@dataclass(frozen=True)
+class Resistance:
+    """Longitudinal ice load statistics of one structure over its steady window [N, s]."""
+
+    structure: str
+    start_s: float
+    end_s: float
+    mean_N: float
+    std_N: float
+    peak_N: float
+    samples: int
+    window: str  # how the window was chosen
+
+
+def _open(results) -> xr.Dataset:
+    return results if isinstance(results, xr.Dataset) else xr.open_dataset(results, engine="h5netcdf")
+
+
+def _direction(heading_deg: float) -> np.ndarray:
+    a = np.radians(heading_deg)
+    return np.array([np.cos(a), np.sin(a), 0.0])
+
+
+def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
+    """Start of the steady window of structure k [s] and how it was chosen.
+
+    Scenario loads.steady_start_s if set. A moving structure: the first sample at which all of its
+    mesh has passed the leading edge of the initial ice field (a ship fully in the ice), if that
+    comes before 80 % of the run; otherwise the second half of the run. A fixed structure: from its
+    first contact on.
+    """
+    time = ds["time"].values
+    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
+    if sc.loads.steady_start_s is not None:
+        return float(sc.loads.steady_start_s), "set by loads.steady_start_s"
+    e = _direction(float(ds["structure_heading"].values[k]))
+    origin = ds["structure_origin"].values[:, k] @ e
+    moving = np.ptp(origin) > 0
+    if moving:
+        verts = ds["structure_vertices"].values[ds["vertex_structure"].values == k]
+        stern0 = float(np.min(verts @ e))
+        floes0 = ds["position"].values[0] @ e if ds.sizes.get("frame", 0) else np.array([np.inf])
+        edge = float(np.min(floes0))
+        inside = np.nonzero(stern0 + origin - origin[0] >= edge)[0]
+        if len(inside) and time[inside[0]] <= 0.8 * time[-1]:
+            return float(time[inside[0]]), "whole structure inside the ice field"
+        return float(0.5 * time[-1]), "second half of the run (the structure never got fully into the ice)"
+    touched = np.nonzero(ds["structure_contacts"].values[:, k] > 0)[0]
+    if len(touched):
+        return float(time[touched[0]]), "from the first ice contact"
+    return float(0.5 * time[-1]), "second half of the run (no ice contact)"
+
+
+def ice_resistance(results) -> list[Resistance]:
+    """Ice resistance statistics of every structure in a results file (or an open Dataset)."""
+    ds = _open(results)
+    if "structure" not in ds.sizes:
+        return []
+    names = ds.attrs["structure_names"].split(",")
+    time = ds["time"].values
+    out = []
+    for k, name in enumerate(names):
+        start, how = steady_start(ds, k)
+        sel = time >= start
+        e = _direction(float(ds["structure_heading"].values[k]))
+        resist = -(ds["structure_force"].values[sel, k] @ e)
+        peaks = -(ds["structure_force_peak"].values[sel, k] @ e)
+        if not sel.any():
+            out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, 0, how))
+            continue
+        out.append(Resistance(name, start, float(time[-1]), float(resist.mean()), float(resist.std()),
+                              float(max(peaks.max(), resist.max())), int(sel.sum()), how))
+    return out
+
+
+def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(mean, peak) panel pressure over time >= start_s [Pa], each sample averaged over window_s first.
+
+    window_s defaults to the scenario's loads.pressure_window_s (rounded to whole samples).
+    """
+    ds = _open(results)
+    time = ds["time"].values
+    if window_s is None:
+        window_s = parse_scenario(ds.attrs["scenario"], "results scenario").loads.pressure_window_s
+    dt = float(np.median(np.diff(time))) if len(time) > 1 else 1.0
+    width = max(1, int(round(window_s / dt)))
+    p = ds["panel_normal_force"].values / ds["panel_area"].values[None, :]
+    kernel = np.ones(width) / width
+    smooth = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="valid"), 0, p) if len(p) >= width else p
+    t_smooth = time[width - 1:] if len(p) >= width else time
+    sel = t_smooth >= start_s
+    if not sel.any():
+        return np.zeros(p.shape[1]), np.zeros(p.shape[1])
+    return smooth[sel].mean(axis=0), smooth[sel].max(axis=0)

@@ -1,0 +1,60 @@
+"""Ship and structure motion laws: a speed table, and self-propelled surge.
+
+Surge of a self-propelled ship along its heading (Juva & Riska 2002, as used for ice
+transit simulations):
+
+    (M + m_a) du/dt = T(u) - R_ow(u) + F_ice,
+    T(u)  = T_B (1 - u/(3 v_ow) - (2/3)(u/v_ow)^2)    net thrust from the bollard pull T_B [N],
+    R_ow  = 1/2 rho_w S C_T u |u|                       open-water resistance [N],
+
+F_ice = the ice load along the heading (negative when it resists) [N], m_a = fraction x M.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .scenario import Motion, Scenario
+
+
+def speed_at(motion: Motion, t: float) -> float:
+    """Prescribed speed at time t [m/s]: constant, or linear in the table (held beyond its ends)."""
+    if motion.kind == "series":
+        return float(np.interp(t, motion.times_s, motion.speeds_m_s))
+    if motion.kind == "constant":
+        return motion.speed_m_s
+    return 0.0
+
+
+@dataclass(frozen=True)
+class SurgeModel:
+    """Coefficients of the surge equation of one self-propelled body."""
+
+    mass_kg: float  # M + m_a
+    bollard_pull_N: float
+    open_water_speed_m_s: float
+    drag_N_s2_m2: float  # 1/2 rho_w S C_T
+
+    @classmethod
+    def for_body(cls, body, scenario: Scenario) -> SurgeModel:
+        """Mass defaults to the displacement, the wetted surface to the hull area below z = 0."""
+        from .structures import submerged
+
+        m = body.motion
+        vol, wetted = submerged(body.placed(), 0.0)
+        rho = scenario.water.density_kg_m3
+        mass = m.mass_kg if m.mass_kg is not None else rho * vol
+        area = m.wetted_surface_m2 if m.wetted_surface_m2 is not None else wetted
+        return cls(mass * (1 + m.added_mass_fraction), m.bollard_pull_N, m.open_water_speed_m_s,
+                   0.5 * rho * area * m.resistance_coefficient)
+
+    def thrust(self, u: float) -> float:
+        """Net thrust T(u) [N]."""
+        s = u / self.open_water_speed_m_s
+        return self.bollard_pull_N * (1 - s / 3 - 2 * s * s / 3)
+
+    def acceleration(self, u: float, ice_force: float) -> float:
+        """du/dt [m/s^2] for speed u and the ice force along the heading [N]."""
+        return (self.thrust(u) - self.drag_N_s2_m2 * u * abs(u) + ice_force) / self.mass_kg

@@ -1,0 +1,318 @@
+"""Rigid structures: triangle-mesh bodies (ships, cones, piles, plates, tank walls) and their motion.
+
+A Body is a closed triangle mesh in its own frame (x forward, z up), placed at ``position``
+with ``heading`` (rotation about z), moving by translation along its heading: fixed, at a
+prescribed speed (constant or a time table) or self-propelled in surge. StructureSet gathers
+every body into the flat arrays the contact kernel reads (kernels.structure).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .floes import FloeSet
+from .kernels import integrate
+from .kernels import structure as kstructure
+from .mesh import MeshError, TriMesh, check_mesh, read_mesh
+from .motion import SurgeModel, speed_at
+from .scenario import Motion, Scenario, ScenarioError, Structure
+
+
+class MeshWarning(UserWarning):
+    """A mesh was repaired; the message says what was changed."""
+
+
+@dataclass
+class Body:
+    """One rigid structure: its mesh (body frame), placement and motion."""
+
+    name: str
+    mesh: TriMesh
+    position: np.ndarray  # (3,) body origin in the world at t = 0 [m]
+    heading_deg: float = 0.0
+    reference_point: np.ndarray = field(default_factory=lambda: np.zeros(3))  # body frame [m]
+    motion: Motion = field(default_factory=Motion)
+    friction: float | None = None
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Unit vector of the body x axis (the heading) in the world [-]."""
+        a = math.radians(self.heading_deg)
+        return np.array([math.cos(a), math.sin(a), 0.0])
+
+    def placed(self) -> TriMesh:
+        """The mesh in the world at t = 0."""
+        return self.mesh.transformed(heading_deg=self.heading_deg, translation=self.position)
+
+    def reference_world(self) -> np.ndarray:
+        """The moment reference point in the world at t = 0 [m]."""
+        a = math.radians(self.heading_deg)
+        c, s = math.cos(a), math.sin(a)
+        p = self.reference_point
+        return self.position + np.array([c * p[0] - s * p[1], s * p[0] + c * p[1], p[2]])
+
+
+def shape_mesh(st: Structure, base: Path | None = None) -> TriMesh:
+    """The body-frame mesh of a scenario structure (generated, or read from its file)."""
+    from . import hullforms
+
+    shape = st.shape
+    params = shape.model_dump(exclude={"kind"})
+    if shape.kind == "icebreaker":
+        return hullforms.icebreaker_hull(name=st.name, **params)
+    if shape.kind == "cone":
+        return hullforms.cone(name=st.name, **params)
+    if shape.kind == "pile":
+        return hullforms.pile(name=st.name, **params)
+    if shape.kind == "multi_leg":
+        legs = tuple(tuple(p) for p in params.pop("leg_positions_m"))
+        return hullforms.multi_leg(leg_positions_xy=legs, name=st.name, **params)
+    if shape.kind == "plate":
+        return hullforms.inclined_plate(name=st.name, **params)
+    if shape.kind == "tank":
+        return hullforms.tank_walls(name=st.name, **params)
+    path = Path(shape.path)
+    tris = Path(shape.triangles_path) if shape.triangles_path else None
+    if base is not None and not path.is_absolute():
+        path = base / path
+        tris = base / tris if tris is not None and not tris.is_absolute() else tris
+    return read_mesh(path, scale=shape.scale, triangles_path=tris)
+
+
+def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
+    """Bodies of the scenario's structures, meshes checked (repaired with a MeshWarning, or refused)."""
+    bodies = []
+    for k, st in enumerate(scenario.structures):
+        where = f"structures[{k}] ('{st.name}')"
+        try:
+            mesh = shape_mesh(st, base)
+            # a ship hull must be closed below the waterline; other shapes are closed by construction
+            waterline = -st.position_m[2] if st.shape.kind in ("icebreaker", "file") else None
+            fixed, notes = check_mesh(mesh, where, waterline_z=waterline)
+        except MeshError as err:
+            raise ScenarioError(str(err)) from None
+        if notes and not st.repair:
+            raise ScenarioError(f"{where}: the mesh has defects ({'; '.join(notes)}); set repair = true to repair "
+                                "them or fix the mesh")
+        for note in notes:
+            warnings.warn(f"{where}: {note}", MeshWarning, stacklevel=2)
+        bodies.append(Body(st.name, fixed, np.array(st.position_m, float), st.heading_deg,
+                           np.array(st.reference_point_m, float), st.motion, st.friction))
+    return bodies
+
+
+def submerged(mesh: TriMesh, waterline_z: float = 0.0) -> tuple[float, float]:
+    """(volume below the waterline [m^3], wetted area [m^2]) of a closed mesh.
+
+    Gauss: V = sum over the surface below z0 of (z - z0) n_z dA, oriented outward; the waterplane
+    cap contributes nothing because z - z0 = 0 on it, so each triangle is clipped at z0 and the
+    integral of (z - z0) over the clipped polygon (area times centroid height) is summed.
+    """
+    vol = 0.0
+    area = 0.0
+    for tri in mesh.vertices[mesh.triangles]:
+        poly = _clip_below(tri, waterline_z)
+        for k in range(1, len(poly) - 1):
+            a, b, c = poly[0], poly[k], poly[k + 1]
+            cross = np.cross(b - a, c - a)
+            vol += (0.5 * cross[2]) * ((a[2] + b[2] + c[2]) / 3 - waterline_z)
+            area += 0.5 * float(np.linalg.norm(cross))
+    return -vol, area
+
+
+def _clip_below(tri: np.ndarray, z0: float) -> list[np.ndarray]:
+    """The part of a triangle with z <= z0, as a polygon (Sutherland-Hodgman against one plane)."""
+    out = []
+    for k in range(3):
+        p, q = tri[k], tri[(k + 1) % 3]
+        if p[2] <= z0:
+            out.append(p)
+        if (p[2] - z0) * (q[2] - z0) < 0:
+            out.append(p + (z0 - p[2]) / (q[2] - p[2]) * (q - p))
+    return out
+
+
+def winding_number(points: np.ndarray, mesh: TriMesh) -> np.ndarray:
+    """Generalised winding number of each point w.r.t. a closed mesh (1 inside, 0 outside) [-].
+
+    Sum of the signed solid angles of the triangles seen from the point, over 4 pi; the solid
+    angle of a triangle is 2 atan2(a.(b x c), |a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b|)
+    (Van Oosterom & Strackee 1983; Jacobson et al. 2013).
+    """
+    tri = mesh.vertices[mesh.triangles]
+    out = np.empty(len(points))
+    for k, p in enumerate(np.asarray(points, float)):
+        a, b, c = tri[:, 0] - p, tri[:, 1] - p, tri[:, 2] - p
+        la, lb, lc = (np.linalg.norm(u, axis=1) for u in (a, b, c))
+        det = np.einsum("ij,ij->i", a, np.cross(b, c))
+        den = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+               + np.einsum("ij,ij->i", c, a) * lb)
+        out[k] = np.sum(2 * np.arctan2(det, den)) / (4 * math.pi)
+    return out
+
+
+class MeshSet:
+    """The triangles of all bodies as flat arrays (t = 0 placement), with one cell grid per body."""
+
+    def __init__(self, bodies: list[Body], skin: float, max_reach: float) -> None:
+        self.bodies = bodies
+        self.n = len(bodies)
+        placed = [b.placed() for b in bodies]
+        nv = np.cumsum([0] + [len(p.vertices) for p in placed])
+        nt = np.cumsum([0] + [len(p.triangles) for p in placed])
+        self.tri_offset = nt
+        self.vertices0 = np.concatenate([p.vertices for p in placed]) if bodies else np.zeros((0, 3))
+        vid = [p.triangles + nv[k] for k, p in enumerate(placed)]
+        self.tri_vid = np.ascontiguousarray(np.concatenate(vid) if bodies else np.zeros((0, 3), np.int64))
+        self.ntri = len(self.tri_vid)
+        self.tri0 = np.ascontiguousarray(self.vertices0[self.tri_vid].reshape(-1, 9))
+        self.tri_n = np.ascontiguousarray(np.concatenate([p.normals for p in placed]) if bodies else
+                                          np.zeros((0, 3)))
+        self.area = np.concatenate([p.areas for p in placed]) if bodies else np.zeros(0)
+        nbr = [np.where(p.edge_neighbours() >= 0, p.edge_neighbours() + nt[k], -1) for k, p in enumerate(placed)]
+        self.tri_nbr = np.ascontiguousarray(np.concatenate(nbr) if bodies else np.zeros((0, 3), np.int64))
+        self.tri_body = np.repeat(np.arange(self.n), np.diff(nt)).astype(np.int64)
+        corners = self.tri0.reshape(-1, 3, 3)
+        self.tri_lo = np.ascontiguousarray(corners.min(axis=1))
+        self.tri_hi = np.ascontiguousarray(corners.max(axis=1))
+        self.disp = np.zeros((self.n, 3))
+        self._grids(skin, max_reach)
+
+    def _grids(self, skin: float, max_reach: float) -> None:
+        """One cell grid per body over its bounding box grown by the largest floe reach."""
+        glo, gsize, gn, goff, starts, tris = [], [], [], [0], [], []
+        for k in range(self.n):
+            ids = np.arange(self.tri_offset[k], self.tri_offset[k + 1])
+            lo = self.tri_lo[ids].min(axis=0) - max_reach - skin
+            hi = self.tri_hi[ids].max(axis=0) + max_reach + skin
+            ext = self.tri_hi[ids] - self.tri_lo[ids]
+            # cells about the size of a typical triangle, but no finer than a floe and at most 64^3
+            size = np.maximum(np.maximum(np.median(ext, axis=0), max_reach), (hi - lo) / 64)
+            n = np.maximum(1, np.ceil((hi - lo) / size)).astype(np.int64)
+            size = (hi - lo) / n
+            cs, ct = kstructure.bin_triangles(ids, self.tri_lo, self.tri_hi, lo, size, n)
+            starts.append(cs[:-1] + sum(len(t) for t in tris))
+            tris.append(ct)
+            glo.append(lo)
+            gsize.append(size)
+            gn.append(n)
+            goff.append(goff[-1] + int(n.prod()))
+        self.glo = np.array(glo, float).reshape(-1, 3)
+        self.gsize = np.array(gsize, float).reshape(-1, 3)
+        self.gn = np.array(gn, np.int64).reshape(-1, 3)
+        self.goff = np.array(goff, np.int64)
+        total = sum(len(t) for t in tris)
+        self.cell_start = np.concatenate(starts + [np.array([total])]).astype(np.int64)
+        self.cell_tri = np.concatenate(tris).astype(np.int64) if tris else np.zeros(0, np.int64)
+
+    def candidates(self, x: np.ndarray, reach: np.ndarray):
+        """(floes with candidates, CSR start, triangle ids) for floe centres x and reaches R + r + skin [m]."""
+        return kstructure.build_candidates(x, reach, self.disp, self.glo, self.gsize, self.gn, self.goff,
+                                           self.cell_start, self.cell_tri, self.tri0, self.tri_lo, self.tri_hi)
+
+
+class StructureSet(MeshSet):
+    """MeshSet plus what the solver needs each step: contact coefficients, motion state and loads."""
+
+    def __init__(self, bodies: list[Body], scenario: Scenario, skin: float, max_reach: float) -> None:
+        super().__init__(bodies, skin, max_reach)
+        c = scenario.contact
+        self.friction = np.array([c.friction_ice_structure if b.friction is None else b.friction for b in bodies])
+        self.factor = np.full(self.n, c.structure_stiffness_factor)
+        # motion state
+        self.position = np.array([b.position for b in bodies], float).reshape(-1, 3)
+        self.ref0 = np.array([b.reference_world() for b in bodies], float).reshape(-1, 3)
+        self.direction = np.array([b.direction for b in bodies], float).reshape(-1, 3)
+        self.disp_ref = np.zeros((self.n, 3))
+        self.ref = self.ref0.copy()
+        self.surge = [SurgeModel.for_body(b, scenario) if b.motion.kind == "self_propelled" else None
+                      for b in bodies]
+        self.speed = np.array([b.motion.speed_m_s if b.motion.kind in ("constant", "self_propelled")
+                               else speed_at(b.motion, 0.0) for b in bodies], float)
+        self.vel = self.speed[:, None] * self.direction
+        # loads
+        self.load = np.zeros((self.n, 7))
+        self.panel = np.zeros(self.ntri)
+        self.load_sum = np.zeros((self.n, 7))
+        self.panel_sum = np.zeros(self.ntri)
+        self.peak = np.zeros((self.n, 3))
+        self.impulse = np.zeros((self.n, 3))
+        self.steps_summed = 0
+
+    # -- motion -----------------------------------------------------------------------------
+    def half_kick(self, dt: float) -> None:
+        """Self-propelled bodies: u += (dt/2) a(u, R_ice) with the ice load of the last step."""
+        for k, model in enumerate(self.surge):
+            if model is not None:
+                ice = float(self.load[k, :3] @ self.direction[k])
+                self.speed[k] += 0.5 * dt * model.acceleration(self.speed[k], ice)
+                self.vel[k] = self.speed[k] * self.direction[k]
+
+    def drift(self, time: float, dt: float) -> float:
+        """Move every body over [time, time + dt]; returns the largest displacement since the last rebuild [m].
+
+        Prescribed speeds use the exact integral of the piecewise-linear speed table.
+        """
+        for k, b in enumerate(self.bodies):
+            kind = b.motion.kind
+            if kind == "fixed":
+                continue
+            if kind == "series":
+                step = _table_distance(b.motion, time, time + dt)
+                self.speed[k] = speed_at(b.motion, time + dt)
+                self.vel[k] = self.speed[k] * self.direction[k]
+            else:
+                step = self.speed[k] * dt
+            self.disp[k] += step * self.direction[k]
+        self.ref = self.ref0 + self.disp
+        if self.n == 0:
+            return 0.0
+        return float(np.max(np.linalg.norm(self.disp - self.disp_ref, axis=1)))
+
+    def mark_rebuilt(self) -> None:
+        self.disp_ref[:] = self.disp
+
+    # -- loads --------------------------------------------------------------------------------
+    def take_interval(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(mean load (B, 7), mean panel normal force (T,), peak force (B, 3)) since the last call; resets."""
+        k = max(self.steps_summed, 1)
+        out = self.load_sum / k, self.panel_sum / k, self.peak.copy()
+        self.load_sum[:] = 0.0
+        self.panel_sum[:] = 0.0
+        self.peak[:] = 0.0
+        self.steps_summed = 0
+        return out
+
+
+def _table_distance(motion: Motion, t0: float, t1: float) -> float:
+    """Distance travelled on the piecewise-linear speed table over [t0, t1] (trapezoids) [m]."""
+    ts = np.asarray(motion.times_s, float)
+    inner = ts[(ts > t0) & (ts < t1)]
+    pts = np.concatenate([[t0], inner, [t1]])
+    speeds = np.array([speed_at(motion, t) for t in pts])
+    return float(np.sum(0.5 * (speeds[1:] + speeds[:-1]) * np.diff(pts)))
+
+
+def clear_of_structures(floes: FloeSet, bodies: list[Body], clearance: float = 0.0) -> tuple[FloeSet, int]:
+    """The floes that neither touch a structure (gap > r + clearance) nor lie inside one; and how many went."""
+    reach = floes.R + floes.r + clearance
+    meshes = MeshSet(bodies, 0.0, float(reach.max()))
+    nrm = np.zeros((floes.n, 3))
+    integrate.update_normals(floes.q / np.linalg.norm(floes.q, axis=1)[:, None], nrm)
+    ids, start, tri = meshes.candidates(floes.x, reach)
+    gaps = kstructure.min_gaps(ids, start, tri, meshes.tri0, floes.x, nrm, floes.R)
+    keep = np.ones(floes.n, dtype=bool)
+    keep[ids[gaps <= floes.r[ids] + clearance]] = False
+    for body in bodies:
+        placed = body.placed()
+        lo, hi = placed.bounds
+        box = np.all((floes.x >= lo) & (floes.x <= hi), axis=1) & keep
+        idx = np.nonzero(box)[0]
+        if len(idx):
+            keep[idx[winding_number(floes.x[idx], placed) > 0.5]] = False
+    return floes.subset(keep), int(floes.n - keep.sum())
