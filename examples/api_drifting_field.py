@@ -13,7 +13,7 @@ from ilss.simulation import ResultsReporter, Simulation
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "example-out")
 
-scenario = builtin_scenario("default")
+scenario = builtin_scenario("drift")
 # a smaller field than the demo; a periodic box holds a whole number of wave lengths
 scenario.domain.x_max = 2 * scenario.water.waves.length_m
 scenario.domain.y_max = 60.0
