@@ -7,6 +7,7 @@ import pytest
 import trimesh
 
 from ilss.floes import FloeSet, floating_draft
+from ilss.hullforms import icebreaker_hull
 from ilss.mesh import TriMesh
 from ilss.scenario import Motion
 from ilss.simulation import Simulation
@@ -78,7 +79,8 @@ def test_floe_on_meshed_plane_rebounds_as_on_the_analytic_plane():
 def test_normal_force_does_not_jump_across_seams(tilt):
     """A floe slid (quasi-statically) over edges and a vertex of a meshed plane: one contact, F_n = K delta."""
     delta = 0.02
-    sim = Simulation(dry(), floes=tilted_floe(tilt, [-1.2, 0.3, r - delta]), bodies=[Body("p", grid_plane(), np.zeros(3))])
+    plane = Body("p", grid_plane(), np.zeros(3))
+    sim = Simulation(dry(), floes=tilted_floe(tilt, [-1.2, 0.3, r - delta]), bodies=[plane])
     start = sim.x[0].copy()
     forces, contacts = [], []
     for s in np.linspace(0.0, 2.4, 241):  # crosses the grid lines x = -1, 0, 1 and the diagonals
@@ -170,6 +172,21 @@ def test_floe_resting_on_a_slope_balances_its_weight():
     weight = sim.m[0] * 9.81
     assert np.linalg.norm(sim.x[0] - x0) < 2e-3  # it does not slide down
     assert np.allclose(mean_load, [0, 0, -weight], atol=2e-3 * weight)
+
+
+def test_floe_resting_on_the_ship_deck_balances_its_weight():
+    """A floe lying on the deck of the (fixed) default hull: the hull carries its weight, the floe stays put."""
+    hull = Body("ship", icebreaker_hull(), np.zeros(3))
+    deck = 13.5 - 9.0
+    m = FloeSet.from_arrays([R], [r], 920.0, [[0.0, 0.0, 0.0]]).mass[0]
+    floe = FloeSet.from_arrays([R], [r], 920.0, [[20.0, 3.0, deck + r - m * 9.81 / K_WALL]])
+    sim = Simulation(dry(9.81, friction=0.5), floes=floe, bodies=[hull])
+    sim.step(int(0.2 / sim.dt))
+    j0, t0 = sim.structures.impulse[0].copy(), sim.time
+    sim.step(int(0.5 / sim.dt))
+    mean_load = (sim.structures.impulse[0] - j0) / (sim.time - t0)
+    assert np.allclose(mean_load, [0, 0, -m * 9.81], atol=1e-3 * m * 9.81)
+    assert np.abs(sim.v).max() < 1e-3 and sim.structure_contacts == 1
 
 
 def test_ice_momentum_equals_the_impulse_on_the_structure():

@@ -278,20 +278,25 @@ class Simulation:
                                 self.wall_p, self.wall_n, self.wall_mu, c.structure_stiffness_factor,
                                 c.tangential_ratio, self.zeta_wall, dt, self.wall_hist, self.force, self.torque,
                                 self.wall_force, self.wall_stats)
-        st = self.structures
-        if st.n:
-            kstructure.structure_forces(
-                self.s_floes, self.s_start, self.s_tri, st.tri0, st.tri_n, st.tri_body, st.tri_nbr, st.tri_vid,
-                st.disp, st.vel, st.ref, st.factor, st.friction, self.bzeta, self.x, self.v, self.w, self.nrm,
-                self.R, self.r, self.props[:, 2], self.kf, c.tangential_ratio, dt, self.slots, self.s_gap,
-                self.s_feat, self.s_data, self.force, self.torque, self.structure_force, self.bbuf, self.pbuf,
-                self.structure_stats)
-            kstructure.reduce_loads(self.bbuf, self.pbuf, st.load, st.panel, st.load_sum, st.panel_sum, st.peak,
-                                    st.impulse, dt)
-            st.steps_summed += 1
+        if self.structures.n:
+            self._structure_forces(dt)
         contact.pair_forces(self.pi, self.pj, self.hist, self.x, self.v, self.w, self.nrm, self.props,
                             self.box, self.periodic, c.tangential_ratio, self.zeta, c.friction_ice_ice, dt,
                             self.fbuf, self.tbuf, self.crange, self.pair_stats)
+
+    def _structure_forces(self, dt: float) -> None:
+        """Floe-structure contacts into force/torque; the loads of this step into the structures' sums."""
+        st = self.structures
+        c = self.scenario.contact
+        kstructure.structure_forces(
+            self.s_floes, self.s_start, self.s_tri, st.tri0, st.tri_n, st.tri_body, st.tri_nbr, st.tri_vid,
+            st.disp, st.vel, st.ref, st.factor, st.friction, self.bzeta, self.x, self.v, self.w, self.nrm,
+            self.R, self.r, self.props[:, 2], self.kf, c.tangential_ratio, dt, self.slots, self.s_gap,
+            self.s_feat, self.s_data, self.force, self.torque, self.structure_force, self.bbuf, self.pbuf,
+            self.structure_stats)
+        kstructure.reduce_loads(self.bbuf, self.pbuf, st.load, st.panel, st.load_sum, st.panel_sum, st.peak,
+                                st.impulse, dt)
+        st.steps_summed += 1
 
     def refresh_forces(self) -> None:
         """Recompute every force at the current state without advancing (after editing x, q or v by hand).

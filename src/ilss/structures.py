@@ -122,7 +122,7 @@ def submerged(mesh: TriMesh, waterline_z: float = 0.0) -> tuple[float, float]:
             cross = np.cross(b - a, c - a)
             vol += (0.5 * cross[2]) * ((a[2] + b[2] + c[2]) / 3 - waterline_z)
             area += 0.5 * float(np.linalg.norm(cross))
-    return -vol, area
+    return vol, area
 
 
 def _clip_below(tri: np.ndarray, z0: float) -> list[np.ndarray]:

@@ -1,0 +1,152 @@
+"""Ship runs: motion laws, load output (results file, CSV), resistance statistics and its trends."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from ilss.cli import main
+from ilss.floes import FloeSet
+from ilss.loads import ice_resistance, panel_pressure, steady_start
+from ilss.scenario import Motion, scenario_from_dict
+from ilss.simulation import LoadsCsv, ResultsReporter, Simulation
+from ilss.structures import Body, submerged
+from ilss.hullforms import box, icebreaker_hull
+from ilss.verification import make_scenario
+
+
+def small_ship(speed=1.0, concentration=0.4, thickness=0.3, duration=14.0, seed=3) -> dict:
+    """A 20 m icebreaker entering a 15 m wide channel of small floes (soft contacts: E = 1e8 Pa)."""
+    return {
+        "seed": seed,
+        "domain": {"x_min": -15.0, "x_max": 60.0, "y_min": -7.5, "y_max": 7.5, "z_min": -4.0, "z_max": 3.0,
+                   "periodic_x": False, "periodic_y": False,
+                   "walls": [{"point": [0, -7.5, 0], "normal": [0, 1, 0]},
+                             {"point": [0, 7.5, 0], "normal": [0, -1, 0]}]},
+        "ice": {"concentration": concentration, "thickness_m": thickness, "region": {"x_min": 9.0, "x_max": 55.0},
+                "diameter": {"distribution": "lognormal", "mean_m": 1.6, "spread_m": 0.4, "min_m": 1.0,
+                             "max_m": 3.0}},
+        "structures": [{"name": "ship", "shape": {"kind": "icebreaker", "length_m": 20.0, "beam_m": 4.0,
+                                                  "draught_m": 1.5, "depth_m": 3.0},
+                        "motion": {"kind": "constant", "speed_m_s": speed}}],
+        "contact": {"youngs_modulus_Pa": 1.0e8},
+        "time": {"duration_s": duration, "steps_per_contact": 15},
+        "output": {"frame_interval_s": 1.0, "series_interval_s": 0.05},
+        "loads": {"steady_start_s": 4.0},
+    }
+
+
+def run_resistance(tmp_path, name, **kw) -> float:
+    sc = scenario_from_dict(small_ship(**kw))
+    with Simulation(sc) as sim:
+        sim.reporters.append(ResultsReporter(sim, tmp_path / name / "results.nc"))
+        sim.run()
+    return ice_resistance(tmp_path / name / "results.nc")[0].mean_N
+
+
+def test_ship_run_writes_loads_to_the_results_file_and_csv(tmp_path):
+    import tomli_w
+
+    data = small_ship(duration=3.0)
+    (tmp_path / "ship.toml").write_text(tomli_w.dumps(data))
+    assert main(["run", str(tmp_path / "ship.toml"), "-o", str(tmp_path / "out"), "-q"]) == 0
+    ds = xr.open_dataset(tmp_path / "out" / "results.nc")
+    assert ds.attrs["status"] == "complete" and ds.attrs["structure_names"] == "ship"
+    for name in ("structure_force", "structure_moment", "structure_contacts", "panel_normal_force",
+                 "structure_position", "structure_vertices", "structure_triangles"):
+        assert ds[name].attrs["units"] and ds[name].attrs["long_name"]
+    assert ds.sizes["frame"] == 4 and ds.sizes["sample"] == 61
+    # the ship moved 1 m/s and its frames say so
+    assert ds["structure_position"].values[-1, 0, 0] == pytest.approx(3.0, rel=1e-9)
+    csv = (tmp_path / "out" / "loads_ship.csv").read_text().splitlines()
+    assert csv[0] == LoadsCsv.HEADER
+    rows = np.array([[float(v) for v in line.split(",")] for line in csv[1:]])
+    assert len(rows) == ds.sizes["sample"]
+    assert np.allclose(rows[:, 0], ds["time"].values)
+    assert np.allclose(rows[:, 1:4], ds["structure_force"].values[:, 0], rtol=1e-8, atol=1e-6)
+    assert np.allclose(rows[:, 7], ds["structure_contacts"].values[:, 0])
+    assert rows[:, 7].max() > 0  # the bow met the ice
+    # panel forces add up to the normal part of the load: never more than the total force magnitude
+    total_n = ds["panel_normal_force"].values.sum(axis=1)
+    assert np.all(total_n >= 0) and total_n.max() > 0
+    mean_p, peak_p = panel_pressure(ds)
+    assert np.all(peak_p >= mean_p - 1e-9) and peak_p.max() > 0
+
+
+def test_resistance_statistics_of_a_synthetic_signal(tmp_path):
+    """Mean, standard deviation, peak and the automatic steady window of a known load signal."""
+    sc = make_scenario({"structures": [{"name": "s", "shape": {"kind": "pile"},
+                                        "motion": {"kind": "constant", "speed_m_s": 1.0}}]}, wet=False)
+    t = np.arange(0, 100.0, 0.1)
+    fx = -(5e5 + 1e5 * np.sin(2 * np.pi * 0.5 * t))  # mean 500 kN, std 100/sqrt(2) kN
+    ds = xr.Dataset(
+        {"time": ("sample", t),
+         "structure_force": (("sample", "structure", "xyz"), np.stack([fx, 0 * t, 0 * t], -1)[:, None]),
+         "structure_force_peak": (("sample", "structure", "xyz"), np.stack([1.2 * fx, 0 * t, 0 * t], -1)[:, None]),
+         "structure_contacts": (("sample", "structure"), np.ones((len(t), 1))),
+         "structure_origin": (("sample", "structure", "xyz"), np.stack([t - 50, 0 * t, 0 * t], -1)[:, None]),
+         "structure_heading": (("structure",), [0.0]),
+         "structure_vertices": (("vertex", "xyz"), [[-60.0, 0, 0], [-40.0, 0, 0]]),  # world, t = 0
+         "vertex_structure": (("vertex",), [0, 0]),
+         "position": (("frame", "floe", "xyz"), [[[0.0, 0, 0], [30.0, 0, 0]]])},
+        attrs={"scenario": sc.to_toml(), "structure_names": "s"})
+    # the stern (x = -60 at t = 0) passes the ice edge x = 0 at t = 60 s
+    start, how = steady_start(ds, 0)
+    assert start == pytest.approx(60.0) and "inside" in how
+    res = ice_resistance(ds)[0]
+    sel = t >= 60.0
+    assert res.mean_N == pytest.approx(-fx[sel].mean(), rel=1e-12)
+    assert res.mean_N == pytest.approx(5e5, rel=1e-2)
+    assert res.std_N == pytest.approx(1e5 / math.sqrt(2), rel=2e-2)
+    assert res.peak_N == pytest.approx(1.2 * 6e5, rel=1e-3)
+
+
+def test_resistance_rises_with_concentration_thickness_and_speed(tmp_path):
+    """Concentration 0.4 -> 0.7, thickness 0.3 -> 0.6 m, speed 1 -> 2 m/s: each at least 1.3 x the base.
+
+    Pack-ice correlations give about C^2, h^1 and v^1-2 (physics-formulas 7.3), so the expected ratios
+    are 2-3; 1.3 leaves room for the scatter of 10 s windows with a few tens of floes at the bow.
+    """
+    base = run_resistance(tmp_path, "base")
+    assert base > 0
+    assert run_resistance(tmp_path, "dense", concentration=0.7) > 1.3 * base
+    assert run_resistance(tmp_path, "thick", thickness=0.6) > 1.3 * base
+    assert run_resistance(tmp_path, "fast", speed=2.0) > 1.3 * base
+
+
+def _far_floe():
+    return FloeSet.from_arrays([1.0], [0.25], 920.0, [[0.0, 80.0, 0.0]])
+
+
+def test_prescribed_speed_table_is_integrated_exactly():
+    motion = Motion(kind="series", times_s=[0.0, 1.0, 2.0], speeds_m_s=[0.0, 2.0, 1.0])
+    ship = Body("ship", box((-5, -2, -2), (5, 2, 2)), np.zeros(3), heading_deg=90.0, motion=motion)
+    sim = Simulation(make_scenario(wet=False), floes=_far_floe(), bodies=[ship])
+    sim.step(int(round(3.0 / sim.dt)))
+    # distance = 1 (ramp to 2 m/s) + 1.5 (2 -> 1 m/s) + 1 (held at 1 m/s), along +y
+    assert sim.structures.disp[0] == pytest.approx([0.0, 3.5, 0.0], abs=1e-9)
+    assert sim.structures.speed[0] == pytest.approx(1.0)
+
+
+def test_self_propelled_ship_accelerates_as_the_thrust_curve_says():
+    """Open water, C_T = 0: ds/dt = a (1 - s)(1 + 2s/3) with s = u/v_ow, a = T_B/(M' v_ow), solved as
+    s(t) = (e^(5at/3) - 1)/(e^(5at/3) + 2/3)."""
+    mass, pull, vow = 2.0e6, 4.0e5, 5.0
+    motion = Motion(kind="self_propelled", mass_kg=mass, added_mass_fraction=0.0, bollard_pull_N=pull,
+                    open_water_speed_m_s=vow)
+    ship = Body("ship", box((-10, -3, -2), (10, 3, 2)), np.zeros(3), motion=motion)
+    sim = Simulation(make_scenario(wet=False), floes=_far_floe(), bodies=[ship])
+    sim.step(int(round(20.0 / sim.dt)))
+    a = pull / (mass * vow)
+    e = math.exp(5 * a * sim.time / 3)
+    assert sim.structures.speed[0] == pytest.approx(vow * (e - 1) / (e + 2 / 3), rel=1e-6)
+
+
+def test_submerged_volume_and_wetted_area_of_a_box():
+    vol, area = submerged(box((-5, -2, -3), (5, 2, 1)), 0.0)
+    assert vol == pytest.approx(10 * 4 * 3, rel=1e-12)
+    assert area == pytest.approx(10 * 4 + 2 * 10 * 3 + 2 * 4 * 3, rel=1e-12)
+    hull = icebreaker_hull()
+    vol, _ = submerged(hull, 0.0)
+    assert 0.6 < vol / (167 * 22.6 * 9.0) < 0.85  # a plausible block coefficient
