@@ -1,12 +1,13 @@
 """Ship benchmark: the default icebreaker crossing a broken-ice field of N floes, with and without the hull.
 
 The field (lognormal floes, mean diameter 4 m, h = 0.5 m, concentration 0.6) surrounds the ship, which
-moves at 2 m/s; the floes the hull overlaps at t = 0 are left out. The same floes are then run without
-the hull, so the ratio of the two rates is the cost of the hull. The share of the step spent in the
+moves at 4 m/s; the floes the hull overlaps at t = 0 are left out. A warm-up of --warmup seconds with the
+hull brings the bow into contact; from that state the run is timed with the hull (continuing) and without
+it (the same floes), so the ratio of the two rates is the cost of the hull. The share of the step spent in the
 floe-triangle kernels (contacts and load reduction) is timed separately on the same state. Medians of
 several runs, side by side.
 
-    python bench/ship.py --n 10000 100000 --repeats 3 --steps 300
+    python bench/ship.py --n 10000 100000 --repeats 3 --steps 300 --warmup 2.0
 """
 
 from __future__ import annotations
@@ -16,10 +17,12 @@ import math
 import statistics
 import time
 
+import numpy as np
+
+from ilss.floes import FloeSet
 from ilss.scenario import scenario_from_dict
 from ilss.simulation import Simulation
-from ilss.structures import build_bodies, clear_of_structures
-from ilss.floes import generate_ice_field
+from ilss.structures import Body
 
 
 def scenario(n: int, seed: int = 1):
@@ -34,7 +37,7 @@ def scenario(n: int, seed: int = 1):
         "ice": {"concentration": 0.6, "thickness_m": 0.5,
                 "diameter": {"distribution": "lognormal", "mean_m": mean_d, "spread_m": 1.5, "min_m": 2.0,
                              "max_m": 10.0}},
-        "structures": [{"name": "icebreaker", "motion": {"kind": "constant", "speed_m_s": 2.0}}],
+        "structures": [{"name": "icebreaker", "motion": {"kind": "constant", "speed_m_s": 4.0}}],
     })
 
 
@@ -49,9 +52,20 @@ def structure_seconds(sim: Simulation, calls: int = 50) -> float:
     return wall
 
 
+def warmed_up(sc, seconds: float) -> tuple[FloeSet, list[Body]]:
+    """The floes and the ship after ``seconds`` of the ship pushing into the field."""
+    sim = Simulation(sc)
+    sim.step(int(round(seconds / sim.dt)))
+    floes = FloeSet(sim.R.copy(), sim.r.copy(), np.full(sim.n, sc.ice.density_kg_m3), sim.x.copy(), sim.q.copy(),
+                    sim.v.copy(), sim.w.copy())
+    bodies = [Body(b.name, b.mesh, b.position + d, b.heading_deg, b.reference_point, b.motion, b.friction)
+              for b, d in zip(sim.structures.bodies, sim.structures.disp)]
+    return floes, bodies
+
+
 def one_run(sc, floes, bodies, steps: int) -> dict:
     sim = Simulation(sc, floes=floes, bodies=bodies)
-    sim.step(50)  # contacts and lists outside the timing
+    sim.step(20)  # lists outside the timing
     t0 = time.perf_counter()
     sim.step(steps)
     wall = time.perf_counter() - t0
@@ -67,15 +81,14 @@ def main() -> None:
     ap.add_argument("--n", type=int, nargs="+", default=[10000, 100000])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--steps", type=int, default=300)
+    ap.add_argument("--warmup", type=float, default=2.0, help="simulated seconds before the timing")
     args = ap.parse_args()
     print("| floes | threads | with hull [floe-steps/s] | without [floe-steps/s] | hull cost | "
           "floe-triangle kernels / step | hull contacts |")
     print("|---|---|---|---|---|---|---|")
     for n in args.n:
         sc = scenario(n)
-        bodies = build_bodies(sc)
-        floes, _ = generate_ice_field(sc)
-        floes, _ = clear_of_structures(floes, bodies)
+        floes, bodies = warmed_up(sc, args.warmup)
         with_hull, without = [], []
         for _ in range(args.repeats):  # alternate, so drifts of the machine hit both alike
             with_hull.append(one_run(sc, floes, bodies, args.steps))

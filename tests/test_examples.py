@@ -25,3 +25,14 @@ def test_api_example_runs(tmp_path):
                          capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     assert "floes, concentration" in res.stdout
+
+
+def test_hull_file_example_gives_an_ice_resistance(tmp_path, capsys):
+    assert main(["run", str(EXAMPLES / "barge_in_broken_ice.toml"), "-o", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "Ice load along the heading" in err and "barge" in err
+    ds = xr.open_dataset(tmp_path / "results.nc")
+    assert ds.sizes["panel"] == 12
+    fx = ds.structure_force.sel(xyz=0).values[:, 0]
+    assert fx.min() < 0  # the ice pushes back on the barge
+    assert (tmp_path / "loads_barge.csv").read_text().startswith("time_s,Fx_N,")

@@ -26,7 +26,7 @@ def _console():
 def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool,
          base_dir: Path | None = None) -> int:
     from .progress import ProgressBar
-    from .simulation import ResultsReporter, Simulation, SimulationUnstable
+    from .simulation import ResultsReporter, Simulation, SimulationStopped
 
     con = _console()
     path = outdir / "results.nc"
@@ -50,7 +50,7 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
         else:
             with ProgressBar(scenario.time.duration_s, con) as bar:
                 sim.run(progress=bar.update)
-    except SimulationUnstable as err:
+    except SimulationStopped as err:
         con.print(f"[red]error:[/] {err}\nResults up to that moment are kept in {path}.")
         return EXIT_UNSTABLE
     except KeyboardInterrupt:
@@ -94,6 +94,12 @@ def _check(path: str) -> int:
     sim = Simulation(scenario, threads=1, base_dir=Path(path).parent)
     print(f"{path}: valid; {sim.n} floes at concentration {sim.concentration:.3f}, dt = {sim.dt:.4g} s, "
           f"{int(round(scenario.time.duration_s / sim.dt))} steps")
+    for b in sim.structures.bodies:
+        lo, hi = b.placed().bounds
+        print(f"  structure {b.name}: {len(b.mesh.triangles)} panels, {b.motion.kind} motion, extent "
+              f"x {lo[0]:.4g}..{hi[0]:.4g} y {lo[1]:.4g}..{hi[1]:.4g} z {lo[2]:.4g}..{hi[2]:.4g} m")
+    if sim.removed:
+        print(f"  {sim.removed} floes that overlapped a structure are left out")
     return 0
 
 

@@ -268,7 +268,15 @@ class ConeShape(_Section):
     segments: int = Field(64, ge=8, le=1024, description="Facets around the axis.")
 
 
-class PileShape(_Section):
+class _VerticalExtent(_Section):
+    @model_validator(mode="after")
+    def _ordered(self):
+        if self.top_z_m <= self.bottom_z_m:
+            raise ValueError("top_z_m must be above bottom_z_m")
+        return self
+
+
+class PileShape(_VerticalExtent):
     """A vertical circular pile."""
 
     kind: Literal["pile"] = "pile"
@@ -277,14 +285,8 @@ class PileShape(_Section):
     top_z_m: float = Field(5.0, description="Top of the pile [m].")
     segments: int = Field(64, ge=8, le=1024, description="Facets around the axis.")
 
-    @model_validator(mode="after")
-    def _ordered(self) -> PileShape:
-        if self.top_z_m <= self.bottom_z_m:
-            raise ValueError("top_z_m must be above bottom_z_m")
-        return self
 
-
-class MultiLegShape(_Section):
+class MultiLegShape(_VerticalExtent):
     """A multi-leg structure (jacket): vertical piles at given plan positions."""
 
     kind: Literal["multi_leg"] = "multi_leg"
@@ -352,7 +354,8 @@ class Motion(_Section):
     open_water_speed_m_s: float = Field(8.0, gt=0, description="self_propelled: open-water speed v_ow [m/s], "
                                         "T = T_B (1 - u/(3 v_ow) - 2/3 (u/v_ow)^2).")
     resistance_coefficient: float = Field(0.0, ge=0, description="self_propelled: open-water resistance "
-                                          "coefficient C_T, R_ow = 1/2 rho_w S C_T u^2 [-].")
+                                          "coefficient C_T, R_ow = 1/2 rho_w S C_T u^2 [-]; 0 by default because "
+                                          "the thrust curve is already a net thrust (zero at v_ow).")
     wetted_surface_m2: float | None = Field(None, gt=0, description="self_propelled: wetted surface S [m^2]; "
                                             "default: hull area below the waterline.")
 

@@ -26,7 +26,11 @@ from .scenario import Scenario, ScenarioError
 from .structures import Body, StructureSet, build_bodies, clear_of_structures
 
 
-class SimulationUnstable(RuntimeError):
+class SimulationStopped(RuntimeError):
+    """Raised when a run cannot go on; the message says why and what to change."""
+
+
+class SimulationUnstable(SimulationStopped):
     """Raised when a run goes unstable; the message is the diagnosis."""
 
 
@@ -167,6 +171,8 @@ class Simulation:
         self.row_start = np.zeros(n + 1, dtype=np.int64)
         self.hist = np.zeros((0, 3))
         self.rebuilds = 0
+        self.structure_rebuilds = 0
+        self._s_moved = 0.0
         self.capacity = 16  # neighbour slots per floe for the list build; grows as needed
         self.time = 0.0
         self.step_count = 0
@@ -239,17 +245,45 @@ class Simulation:
         self.pi, self.pj, self.row_start, self.hist = pi, pj, row_start, hist
         self.x_ref = self.x.copy()
         self.rebuilds += 1
+        if self.structures.n:
+            self._rebuild_structures(0.0)
+
+    def _rebuild_structures(self, moved: float) -> None:
+        """Floe-triangle candidates (within R + r + skin of a floe centre).
+
+        ``moved`` is the floes' largest displacement since the pair list was built (0 when built with it).
+        A floe's motion since this build is at most its motion since the pair build plus ``moved``, so
+        step() rebuilds when that bound plus the bodies' motion since this build exceeds the skin.
+        """
         st = self.structures
-        if st.n:
-            self.s_floes, self.s_start, self.s_tri = kstructure.build_candidates(
-                self.x, self.rb + self.skin, st.disp, st.glo, st.gsize, st.gn, st.goff, st.cell_start,
-                st.cell_tri, st.tri0, st.tri_lo, st.tri_hi)
-            k = len(self.s_tri)
-            self.s_gap = np.empty(k)
-            self.s_feat = np.empty(k, dtype=np.int64)
-            self.s_data = np.empty((k, 6))
-            self.structure_force[:] = 0.0
-            st.mark_rebuilt()
+        self._check_inside_periodic()
+        self.s_floes, self.s_start, self.s_tri = st.candidates(self.x, self.rb + self.skin)
+        k = len(self.s_tri)
+        self.s_gap = np.empty(k)
+        self.s_feat = np.empty(k, dtype=np.int64)
+        self.s_data = np.empty((k, 6))
+        self.structure_force[:] = 0.0
+        self._s_moved = moved
+        self.structure_rebuilds += 1
+        st.mark_rebuilt()
+
+    def _check_inside_periodic(self) -> None:
+        """A structure must stay inside the box along periodic axes (floes crossing there have no image)."""
+        st = self.structures
+        for k, body in enumerate(st.bodies):
+            ids = slice(st.tri_offset[k], st.tri_offset[k + 1])
+            lo = st.tri_lo[ids].min(axis=0) + st.disp[k]
+            hi = st.tri_hi[ids].max(axis=0) + st.disp[k]
+            for a in range(2):
+                if self.periodic[a] and (lo[a] < self.lo[a] or hi[a] > self.lo[a] + self.box[a]):
+                    axis = "xy"[a]
+                    text = (f"structure '{body.name}' spans {axis} = {lo[a]:.4g} to {hi[a]:.4g} m, beyond the "
+                            f"periodic domain [{self.lo[a]:g}, {self.lo[a] + self.box[a]:g}] m; a structure must "
+                            f"stay inside a periodic box: enlarge the domain, shorten the run or set "
+                            f"domain.periodic_{axis} = false")
+                    if self.step_count == 0:
+                        raise ScenarioError(text)
+                    raise SimulationStopped(f"stopped at t = {self.time:.6g} s: {text}")
 
     def _add_pair_chunks(self) -> None:
         """force/torque += the pair chunks over their floe ranges (done inside kick() during a step)."""
@@ -325,8 +359,10 @@ class Simulation:
             self.step_count += 1
             self.time = self.step_count * self.dt
             # floe pairs need relative motion below the skin; floe-structure pairs too
-            if moved > 0.5 * self.skin or moved + body_moved > self.skin:
+            if moved > 0.5 * self.skin:
                 self._rebuild()
+            elif moved + self._s_moved + body_moved > self.skin:
+                self._rebuild_structures(moved)
             self._forces()
             if st.n:
                 st.half_kick(self.dt)
@@ -431,6 +467,9 @@ class Simulation:
                     progress(self, done, nsteps, wallclock.perf_counter() - t0)
         except SimulationUnstable as err:
             self.close(f"unstable: {err}")
+            raise
+        except SimulationStopped as err:
+            self.close(str(err))
             raise
         except KeyboardInterrupt:
             self.close(f"interrupted at t = {self.time:.6g} s")

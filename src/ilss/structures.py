@@ -228,13 +228,14 @@ class StructureSet(MeshSet):
         self.position = np.array([b.position for b in bodies], float).reshape(-1, 3)
         self.ref0 = np.array([b.reference_world() for b in bodies], float).reshape(-1, 3)
         self.direction = np.array([b.direction for b in bodies], float).reshape(-1, 3)
-        self.disp_ref = np.zeros((self.n, 3))
         self.ref = self.ref0.copy()
         self.surge = [SurgeModel.for_body(b, scenario) if b.motion.kind == "self_propelled" else None
                       for b in bodies]
         self.speed = np.array([b.motion.speed_m_s if b.motion.kind in ("constant", "self_propelled")
                                else speed_at(b.motion, 0.0) for b in bodies], float)
         self.vel = self.speed[:, None] * self.direction
+        self.moving = [k for k, b in enumerate(bodies) if b.motion.kind != "fixed"]
+        self.travelled = [0.0] * self.n  # distance along the heading since the last candidate build [m]
         # loads
         self.load = np.zeros((self.n, 7))
         self.panel = np.zeros(self.ntri)
@@ -254,28 +255,25 @@ class StructureSet(MeshSet):
                 self.vel[k] = self.speed[k] * self.direction[k]
 
     def drift(self, time: float, dt: float) -> float:
-        """Move every body over [time, time + dt]; returns the largest displacement since the last rebuild [m].
-
-        Prescribed speeds use the exact integral of the piecewise-linear speed table.
-        """
-        for k, b in enumerate(self.bodies):
-            kind = b.motion.kind
-            if kind == "fixed":
-                continue
-            if kind == "series":
-                step = _table_distance(b.motion, time, time + dt)
-                self.speed[k] = speed_at(b.motion, time + dt)
+        """Move every body over [time, time + dt]; returns the largest distance travelled since the last
+        candidate build [m]. Prescribed speed tables are integrated exactly (trapezoids)."""
+        for k in self.moving:
+            motion = self.bodies[k].motion
+            if motion.kind == "series":
+                step = _table_distance(motion, time, time + dt)
+                self.speed[k] = speed_at(motion, time + dt)
                 self.vel[k] = self.speed[k] * self.direction[k]
             else:
                 step = self.speed[k] * dt
             self.disp[k] += step * self.direction[k]
-        self.ref = self.ref0 + self.disp
-        if self.n == 0:
-            return 0.0
-        return float(np.max(np.linalg.norm(self.disp - self.disp_ref, axis=1)))
+            self.travelled[k] += abs(step)
+        if self.moving:
+            np.add(self.ref0, self.disp, out=self.ref)
+        return max(self.travelled, default=0.0)
 
     def mark_rebuilt(self) -> None:
-        self.disp_ref[:] = self.disp
+        """A candidate list was built now: the bodies' travel counts from here."""
+        self.travelled = [0.0] * self.n
 
     # -- loads --------------------------------------------------------------------------------
     def take_interval(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -100,6 +100,24 @@ def _spring(hx, hy, hz, nx, ny, nz, vtx, vty, vtz, dt, kt, fmax):
     return hx, hy, hz, fx, fy, fz
 
 
+@nb.njit(cache=True, inline="always")
+def apply_contact(force, torque, i, fn, nx, ny, nz, ftx, fty, ftz, ax, ay, az):
+    """Add F = F_n n + F_t to floe i and its moment a x F about the centre (a = contact point - centre).
+
+    Returns F (fx, fy, fz) [N].
+    """
+    fx = fn * nx + ftx
+    fy = fn * ny + fty
+    fz = fn * nz + ftz
+    force[i, 0] += fx
+    force[i, 1] += fy
+    force[i, 2] += fz
+    torque[i, 0] += ay * fz - az * fy
+    torque[i, 1] += az * fx - ax * fz
+    torque[i, 2] += ax * fy - ay * fx
+    return fx, fy, fz
+
+
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
 def pair_forces(pi, pj, hist, x, v, w, nrm, props, box, periodic, kt_ratio, zeta, mu, dt, fbuf, tbuf, crange,
                 stats):
@@ -295,15 +313,7 @@ def wall_forces(x, v, w, nrm, R, r, m, kf, wall_p, wall_n, wall_mu, factor, kt_r
             hist[i, k, 0] = hx
             hist[i, k, 1] = hy
             hist[i, k, 2] = hz
-            fx = fn * mx + ftx
-            fy = fn * my + fty
-            fz = fn * mz + ftz
-            force[i, 0] += fx
-            force[i, 1] += fy
-            force[i, 2] += fz
-            torque[i, 0] += ay * fz - az * fy
-            torque[i, 1] += az * fx - ax * fz
-            torque[i, 2] += ax * fy - ay * fx
+            fx, fy, fz = apply_contact(force, torque, i, fn, mx, my, mz, ftx, fty, ftz, ax, ay, az)
             wall_force[i, k, 0] = -fx
             wall_force[i, k, 1] = -fy
             wall_force[i, k, 2] = -fz

@@ -32,7 +32,7 @@ import numba as nb
 import numpy as np
 
 from . import FAST
-from .contact import _spring
+from .contact import _spring, apply_contact
 from .triangle import FACE, INTERSECT, VERTEX_A, disk_triangle, point_triangle
 
 #: spring slots per floe (contacts beyond this start from a zero spring each step)
@@ -228,7 +228,8 @@ def structure_forces(floes, start, cand, tri0, tri_n, tri_body, tri_nbr, tri_vid
                     gap[k] = np.inf
                     continue
                 if fe == INTERSECT or dist <= 1e-12 * (Ri + ri):
-                    g = -ri if fe == INTERSECT else dist
+                    # the cores meet: no closest-point normal; push out along the panel normal
+                    g = 0.0
                     mx, my, mz = wx, wy, wz
                     fe = INTERSECT
                 else:
@@ -338,15 +339,7 @@ def structure_forces(floes, start, cand, tri0, tri_n, tri_body, tri_nbr, tri_vid
                     slots[i, best, 4] = hy
                     slots[i, best, 5] = hz
                     slots[i, best, 6] = b
-                fx = fn * mx + ftx
-                fy = fn * my + fty
-                fz = fn * mz + ftz
-                force[i, 0] += fx
-                force[i, 1] += fy
-                force[i, 2] += fz
-                torque[i, 0] += ay * fz - az * fy
-                torque[i, 1] += az * fx - ax * fz
-                torque[i, 2] += ax * fy - ay * fx
+                fx, fy, fz = apply_contact(force, torque, i, fn, mx, my, mz, ftx, fty, ftz, ax, ay, az)
                 floe_force[i, 0] += fx
                 floe_force[i, 1] += fy
                 floe_force[i, 2] += fz
