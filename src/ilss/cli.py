@@ -77,11 +77,13 @@ def _print_resistance(con, path: Path) -> None:
     rows = ice_resistance(path)
     if not rows:
         return
-    table = Table(title="Ice load along the heading (resistance = -mean Fx)")
-    for col in ("structure", "window [s]", "mean [kN]", "std [kN]", "peak [kN]", "window chosen"):
+    table = Table(title="Ice load over the steady window (ships: resistance, against the heading; "
+                        "fixed structures: along the ice drift)")
+    for col in ("structure", "load", "window [s]", "mean [kN]", "std [kN]", "peak [kN]", "window chosen"):
         table.add_column(col)
     for r in rows:
-        table.add_row(r.structure, f"{r.start_s:.1f}-{r.end_s:.1f}", f"{r.mean_N / 1e3:.2f}", f"{r.std_N / 1e3:.2f}",
+        table.add_row(r.structure, "resistance" if r.along == "-heading" else "drift push",
+                      f"{r.start_s:.1f}-{r.end_s:.1f}", f"{r.mean_N / 1e3:.2f}", f"{r.std_N / 1e3:.2f}",
                       f"{r.peak_N / 1e3:.2f}", r.window)
     con.print(table)
     con.print(f"load time series: {', '.join(str(p) for p in sorted(path.parent.glob('loads_*.csv')))}")

@@ -2,8 +2,10 @@
 
 Ice resistance is the time average of the longitudinal ice force on the ship (Hu & Zhou 2015,
 IJNAOE 7:626): R_ice = -<F . e_heading> over the steady window, here with its standard deviation
-and its peak. Panel pressure p_k = F_n,k / A_k, averaged over a moving window of
-loads.pressure_window_s (0.05-0.2 s is usual for local ice pressure).
+and its peak. For a fixed structure the same statistics are taken of the load along the ice drift
+(F . e_drift, e_drift = the direction of the current plus the initial ice drift), the push of the ice.
+Panel pressure p_k = F_n,k / A_k, averaged over a moving window of loads.pressure_window_s
+(0.05-0.2 s is usual for local ice pressure).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ class Resistance:
     peak_N: float
     samples: int
     window: str  # how the window was chosen
+    along: str  # the direction of the statistics: "-heading" (resistance) or "drift"
 
 
 def _open(results) -> xr.Dataset:
@@ -76,19 +79,33 @@ def ice_resistance(results) -> list[Resistance]:
         return []
     names = ds.attrs["structure_names"].split(",")
     time = ds["time"].values
+    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
     out = []
     for k, name in enumerate(names):
         start, how = steady_start(ds, k)
         sel = time >= start
-        e = _direction(float(ds["structure_heading"].values[k]))
-        resist = -(ds["structure_force"].values[sel, k] @ e)
-        peaks = -(ds["structure_force_peak"].values[sel, k] @ e)
+        e, along = _load_direction(ds, k, sc)
+        resist = ds["structure_force"].values[sel, k] @ e
+        peaks = ds["structure_force_peak"].values[sel, k] @ e
         if not sel.any():
-            out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, 0, how))
+            out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, 0, how, along))
             continue
         out.append(Resistance(name, start, float(time[-1]), float(resist.mean()), float(resist.std()),
-                              float(max(peaks.max(), resist.max())), int(sel.sum()), how))
+                              float(max(peaks.max(), resist.max())), int(sel.sum()), how, along))
     return out
+
+
+def _load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
+    """Unit vector of the reported load: minus the heading for a moving body, the ice drift for a fixed one."""
+    heading = _direction(float(ds["structure_heading"].values[k]))
+    origin = ds["structure_origin"].values[:, k]
+    if np.ptp(origin @ heading) > 0:
+        return -heading, "-heading"
+    drift = np.asarray(sc.water.current_m_s, float) + np.asarray(sc.ice.drift_m_s, float)
+    drift[2] = 0.0
+    if np.linalg.norm(drift) == 0:
+        return -heading, "-heading"
+    return drift / np.linalg.norm(drift), "drift"
 
 
 def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -43,6 +43,8 @@ _SERIES = {
     "wall_force": (("sample", "wall", "xyz"), "N", "force of the ice on each wall"),
     "submerged_volume": (("sample",), "m3", "total submerged ice volume"),
 }
+#: per-panel series: large and sparse, so stored compressed
+_COMPRESSED = {"panel_normal_force"}
 # with structures
 _STRUCTURE_STATIC = {
     "structure_vertices": (("vertex", "xyz"), "m", "structure mesh vertices at t = 0 (world frame)"),
@@ -102,8 +104,13 @@ class ResultsFile:
             # frames: one per chunk; samples: 1024 per chunk (not one HDF5 chunk per number)
             chunks = tuple((1 if d == "frame" else 1024) if f.dimensions[d].isunlimited() else max(s, 1)
                            for d, s in zip(dims, shape))
+            extra = {}
+            if name in _COMPRESSED:
+                # mostly zeros (panels without ice): small chunks, compressed as they are written
+                chunks = (16,) + chunks[1:]
+                extra = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
             var = f.create_variable(name, dims, "f8", chunks=chunks if "frame" in dims or "sample" in dims
-                                    else None)
+                                    else None, **extra)
             var.attrs["units"] = units
             var.attrs["long_name"] = long
         f["core_radius"][:] = sim.R

@@ -161,6 +161,9 @@ class Simulation:
         # pair-force chunks depend on N only, so results are the same for any thread count
         self.nchunks = min(self.MAX_CHUNKS, max(1, n // self.FLOES_PER_THREAD))
         self.crange = np.zeros((self.nchunks, 2), dtype=np.int64)
+        self.spill_j = np.zeros((self.nchunks, 0), dtype=np.int64)
+        self.spill_f = np.zeros((self.nchunks, 0, 6))
+        self.nspill = np.zeros(self.nchunks, dtype=np.int64)
         self.fbuf = np.zeros((self.nchunks, n, 3))
         self.tbuf = np.zeros((self.nchunks, n, 3))
         self.pair_stats = np.zeros((self.nchunks, 3))
@@ -243,6 +246,10 @@ class Simulation:
         hist = np.empty((len(pj), 3))
         grid.carry_history(self.row_start, self.pj, self.hist, row_start, pj, hist)
         self.pi, self.pj, self.row_start, self.hist = pi, pj, row_start, hist
+        spills = contact.chunk_layout(pi, pj, self.n, self.crange)
+        if spills > self.spill_j.shape[1]:
+            self.spill_j = np.zeros((self.nchunks, 2 * spills), dtype=np.int64)
+            self.spill_f = np.zeros((self.nchunks, 2 * spills, 6))
         self.x_ref = self.x.copy()
         self.rebuilds += 1
         if self.structures.n:
@@ -287,6 +294,7 @@ class Simulation:
 
     def _add_pair_chunks(self) -> None:
         """force/torque += the pair chunks over their floe ranges (done inside kick() during a step)."""
+        integrate.add_spills(self.force, self.torque, self.spill_j, self.spill_f, self.nspill)
         for c, (lo, hi) in enumerate(self.crange):
             self.force[lo:hi + 1] += self.fbuf[c, lo:hi + 1]
             self.torque[lo:hi + 1] += self.tbuf[c, lo:hi + 1]
@@ -316,7 +324,8 @@ class Simulation:
             self._structure_forces(dt)
         contact.pair_forces(self.pi, self.pj, self.hist, self.x, self.v, self.w, self.nrm, self.props,
                             self.box, self.periodic, c.tangential_ratio, self.zeta, c.friction_ice_ice, dt,
-                            self.fbuf, self.tbuf, self.crange, self.pair_stats)
+                            self.fbuf, self.tbuf, self.crange, self.spill_j, self.spill_f, self.nspill,
+                            self.pair_stats)
 
     def _structure_forces(self, dt: float) -> None:
         """Floe-structure contacts into force/torque; the loads of this step into the structures' sums."""
@@ -367,7 +376,8 @@ class Simulation:
             if st.n:
                 st.half_kick(self.dt)
             integrate.kick(self.v, self.L, self.w, self.nrm, self.force, self.torque, self.fbuf, self.tbuf,
-                           self.crange, self.m, self.madd, self.inv_ia, self.inv_id, self.dt)
+                           self.crange, self.spill_j, self.spill_f, self.nspill, self.m, self.madd, self.inv_ia,
+                           self.inv_id, self.dt)
 
     # -- diagnostics --------------------------------------------------------------
     @property

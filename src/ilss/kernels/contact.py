@@ -8,8 +8,11 @@ The spring xi lives in the pair history; floe springs k_i = E h_i combine as the
 mean K_n = 2 k_i k_j/(k_i + k_j) (= k_i for equal floes); a wall uses K = factor k_i.
 The damping mass is m* = m_i' m_j'/(m_i' + m_j') with m' = m + m_a, the mass the integrator
 moves, so the set restitution holds in water too (m* = m_i' at a wall).
-Forces on pairs go into one buffer per thread chunk (no races, deterministic for a
-fixed thread count); integrate.kick() adds the chunks in a fixed order.
+Forces on pairs go into one buffer per chunk of the pair list (no races; the chunks depend on N
+only, so results do not depend on the thread count); integrate.kick() adds them in a fixed order.
+A chunk's buffer covers the floes near its own rows (crange); the few partners far outside it
+(across a periodic boundary, say) go to a short spill list instead, so that zeroing and adding
+the buffers costs about N per step, not N per chunk.
 """
 
 import math
@@ -118,36 +121,63 @@ def apply_contact(force, torque, i, fn, nx, ny, nz, ftx, fty, ftz, ax, ay, az):
     return fx, fy, fz
 
 
+@nb.njit(cache=True)
+def chunk_layout(pi, pj, n, crange):
+    """Cut the pair list (sorted by i, j > i) into crange.shape[0] equal chunks and set their floe windows.
+
+    crange[c] = (first i, largest "near" j) of chunk c: near is at most a quarter of the chunk's i-span
+    (plus 64) beyond its last i. Returns the largest number of pairs of one chunk with a far j (the
+    spill capacity needed).
+    """
+    npair = pi.shape[0]
+    nch = crange.shape[0]
+    worst = 0
+    for c in range(nch):
+        p0 = c * npair // nch
+        p1 = (c + 1) * npair // nch
+        if p1 <= p0:
+            crange[c, 0] = n
+            crange[c, 1] = -1
+            continue
+        lo = pi[p0]
+        last = pi[p1 - 1]
+        near = min(n - 1, last + (last - lo) // 4 + 64)
+        top = last
+        far = 0
+        for p in range(p0, p1):
+            j = pj[p]
+            if j > near:
+                far += 1
+            elif j > top:
+                top = j
+        crange[c, 0] = lo
+        crange[c, 1] = top
+        worst = max(worst, far)
+    return worst
+
+
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
 def pair_forces(pi, pj, hist, x, v, w, nrm, props, box, periodic, kt_ratio, zeta, mu, dt, fbuf, tbuf, crange,
-                stats):
+                spill_j, spill_f, nspill, stats):
     """Forces of all candidate pairs (i, j) into per-chunk buffers.
 
     props (N, 4) holds per floe (R, r, m + m_a, k_i) side by side, one cache line per floe;
     hist (P, 3) is the tangential spring of each pair (zeroed when the pair is apart).
     stats[c] = (contacts, largest delta/(r_i + r_j) since stats[c, 1] was last reset, deep contacts);
-    crange[c] = the first and last floe index that chunk c wrote (only that part of fbuf[c] is valid).
+    crange[c] = the floe window of chunk c (chunk_layout): fbuf[c]/tbuf[c] are valid there; a force on a
+    floe j beyond it goes to the spill list: spill_j[c, k] = j, spill_f[c, k] = (force, torque), k < nspill[c].
     """
     npair = pi.shape[0]
     nch = fbuf.shape[0]
-    n = x.shape[0]
     lx, ly = box[0], box[1]
     ilx, ily = 1.0 / lx, 1.0 / ly
     px_, py_ = periodic[0], periodic[1]
     for c in nb.prange(nch):
         p0 = c * npair // nch
         p1 = (c + 1) * npair // nch
-        # the floes this chunk touches: rows are sorted by i and j > i, so [pi[p0], max j]
-        lo = n
-        hi = -1
-        if p1 > p0:
-            lo = pi[p0]
-            hi = pi[p1 - 1]
-            for p in range(p0, p1):
-                if pj[p] > hi:
-                    hi = pj[p]
-        crange[c, 0] = lo
-        crange[c, 1] = hi
+        lo = crange[c, 0]
+        hi = crange[c, 1]
+        nspill[c] = 0
         for a in range(lo, hi + 1):
             for b in range(3):
                 fbuf[c, a, b] = 0.0
@@ -242,15 +272,26 @@ def pair_forces(pi, pj, hist, x, v, w, nrm, props, box, periodic, kt_ratio, zeta
             fbuf[c, i, 0] -= fx
             fbuf[c, i, 1] -= fy
             fbuf[c, i, 2] -= fz
-            fbuf[c, j, 0] += fx
-            fbuf[c, j, 1] += fy
-            fbuf[c, j, 2] += fz
             tbuf[c, i, 0] -= aiy * fz - aiz * fy
             tbuf[c, i, 1] -= aiz * fx - aix * fz
             tbuf[c, i, 2] -= aix * fy - aiy * fx
-            tbuf[c, j, 0] += ajy * fz - ajz * fy
-            tbuf[c, j, 1] += ajz * fx - ajx * fz
-            tbuf[c, j, 2] += ajx * fy - ajy * fx
+            if j <= hi:
+                fbuf[c, j, 0] += fx
+                fbuf[c, j, 1] += fy
+                fbuf[c, j, 2] += fz
+                tbuf[c, j, 0] += ajy * fz - ajz * fy
+                tbuf[c, j, 1] += ajz * fx - ajx * fz
+                tbuf[c, j, 2] += ajx * fy - ajy * fx
+            else:
+                k = nspill[c]
+                spill_j[c, k] = j
+                spill_f[c, k, 0] = fx
+                spill_f[c, k, 1] = fy
+                spill_f[c, k, 2] = fz
+                spill_f[c, k, 3] = ajy * fz - ajz * fy
+                spill_f[c, k, 4] = ajz * fx - ajx * fz
+                spill_f[c, k, 5] = ajx * fy - ajy * fx
+                nspill[c] = k + 1
         stats[c, 0] = ncont
         stats[c, 1] = worst
         stats[c, 2] = deep

@@ -108,10 +108,12 @@ def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, inv_a, inv_d, disk, d
 
 
 @nb.njit(cache=True, parallel=True)
-def kick(v, L, w, nrm, force, torque, fbuf, tbuf, crange, m, madd, inv_a, inv_d, dt):
-    """Add the pair-force chunks (in chunk order, each over its floe range), then the second half kick."""
+def kick(v, L, w, nrm, force, torque, fbuf, tbuf, crange, spill_j, spill_f, nspill, m, madd, inv_a, inv_d, dt):
+    """Add the pair forces (spill lists first, then the chunks in order over their windows), then the second
+    half kick."""
     h = 0.5 * dt
     nch = fbuf.shape[0]
+    add_spills(force, torque, spill_j, spill_f, nspill)
     for i in nb.prange(v.shape[0]):
         inv = 1.0 / (m[i] + madd[i])
         for b in range(3):
@@ -126,6 +128,17 @@ def kick(v, L, w, nrm, force, torque, fbuf, tbuf, crange, m, madd, inv_a, inv_d,
             v[i, b] += h * f * inv
             L[i, b] += h * t
         _omega(L, nrm, i, inv_a[i], inv_d[i], w)
+
+
+@nb.njit(cache=True)
+def add_spills(force, torque, spill_j, spill_f, nspill):
+    """force/torque += the pair forces on floes outside their chunk's window (serial, in a fixed order)."""
+    for c in range(nspill.shape[0]):
+        for k in range(nspill[c]):
+            j = spill_j[c, k]
+            for b in range(3):
+                force[j, b] += spill_f[c, k, b]
+                torque[j, b] += spill_f[c, k, 3 + b]
 
 
 @nb.njit(cache=True, parallel=True)

@@ -248,7 +248,8 @@ def structure_forces(floes, start, cand, tri0, tri_n, tri_body, tri_nbr, tri_vid
                 cdata[k, 3] = qx
                 cdata[k, 4] = qy
                 cdata[k, 5] = qz
-            # one contact per feature
+            # one contact per feature (a dropped contact keeps its feature as -1 - feature, so the
+            # outcome does not depend on the order of the candidates)
             for k in range(k0, k1):
                 if gap[k] == np.inf:
                     continue
@@ -260,7 +261,8 @@ def structure_forces(floes, start, cand, tri0, tri_n, tri_body, tri_nbr, tri_vid
                     if k2 == k or gap[k2] == np.inf or tri_body[cand[k2]] != tri_body[t]:
                         continue
                     t2 = cand[k2]
-                    if not _beats(gap[k2], feat[k2], t2, g, fe, t, tol):
+                    f2 = feat[k2] if feat[k2] >= 0 else -1 - feat[k2]
+                    if not _beats(gap[k2], f2, t2, g, fe, t, tol):
                         continue
                     if fe != FACE and fe != INTERSECT:
                         if fe < VERTEX_A:
@@ -275,7 +277,7 @@ def structure_forces(floes, start, cand, tri0, tri_n, tri_body, tri_nbr, tri_vid
                         drop = True
                         break
                 if drop:
-                    feat[k] = -1
+                    feat[k] = -1 - fe
                     dropped += 1.0
             # forces of the kept contacts
             matched = 0
