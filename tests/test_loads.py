@@ -93,7 +93,7 @@ def test_resistance_statistics_of_a_synthetic_signal(tmp_path):
         attrs={"scenario": sc.to_toml(), "structure_names": "s"})
     # the stern (x = -60 at t = 0) passes the ice edge x = 0 at t = 60 s
     start, how = steady_start(ds, 0)
-    assert start == pytest.approx(60.0) and "inside" in how
+    assert start == pytest.approx(60.0) and "in the ice" in how
     res = ice_resistance(ds)[0]
     sel = t >= 60.0
     assert res.mean_N == pytest.approx(-fx[sel].mean(), rel=1e-12)

@@ -53,7 +53,7 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
     time = ds["time"].values
     sc = parse_scenario(ds.attrs["scenario"], "results scenario")
     if sc.loads.steady_start_s is not None:
-        return float(sc.loads.steady_start_s), "set by loads.steady_start_s"
+        return float(sc.loads.steady_start_s), "loads.steady_start_s"
     e = _direction(float(ds["structure_heading"].values[k]))
     origin = ds["structure_origin"].values[:, k] @ e
     moving = np.ptp(origin) > 0
@@ -64,12 +64,12 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
         edge = float(np.min(floes0))
         inside = np.nonzero(stern0 + origin - origin[0] >= edge)[0]
         if len(inside) and time[inside[0]] <= 0.8 * time[-1]:
-            return float(time[inside[0]]), "whole structure inside the ice field"
-        return float(0.5 * time[-1]), "second half of the run (the structure never got fully into the ice)"
+            return float(time[inside[0]]), "fully in the ice"
+        return float(0.5 * time[-1]), "2nd half (never fully in the ice)"
     touched = np.nonzero(ds["structure_contacts"].values[:, k] > 0)[0]
     if len(touched):
-        return float(time[touched[0]]), "from the first ice contact"
-    return float(0.5 * time[-1]), "second half of the run (no ice contact)"
+        return float(time[touched[0]]), "from first contact"
+    return float(0.5 * time[-1]), "2nd half (no contact)"
 
 
 def ice_resistance(results) -> list[Resistance]:
