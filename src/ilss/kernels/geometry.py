@@ -54,7 +54,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["N_SAMPLES", "PARALLEL_TOL", "disk_disk", "disk_plane", "point_disk"]
+__all__ = ["N_SAMPLES", "PARALLEL_TOL", "disk_disk", "disk_plane", "normal_cross", "point_disk"]
 
 #: |n1 x n2| below which two disk planes are treated as parallel (sine of the angle).
 PARALLEL_TOL = 1e-9
@@ -84,6 +84,23 @@ _I362880 = 1.0 / 362880.0
 _I3628800 = 1.0 / 3628800.0
 
 _jit = numba.njit(cache=True, inline="never")
+
+
+@numba.njit(cache=True, inline="always")
+def normal_cross(n1x, n1y, n1z, n2x, n2y, n2z):
+    """u = n1 x n2 of two unit normals and |u|, computed as n1 x (n2 - sigma n1), sigma = sign(n1.n2).
+
+    Accurate to relative rounding even when the normals are (anti)parallel up to a tiny angle.
+    Returns ``(ux, uy, uz, |u|)``.
+    """
+    sig = 1.0 if n1x * n2x + n1y * n2y + n1z * n2z >= 0.0 else -1.0
+    mx = n2x - sig * n1x
+    my = n2y - sig * n1y
+    mz = n2z - sig * n1z
+    ux = n1y * mz - n1z * my
+    uy = n1z * mx - n1x * mz
+    uz = n1x * my - n1y * mx
+    return ux, uy, uz, math.sqrt(ux * ux + uy * uy + uz * uz)
 
 
 @_jit
@@ -425,16 +442,7 @@ def disk_disk(c1x, c1y, c1z, n1x, n1y, n1z, R1, c2x, c2y, c2z, n2x, n2y, n2z, R2
         d, kx, ky, kz = point_disk(c2x, c2y, c2z, c1x, c1y, c1z, n1x, n1y, n1z, R1)
         return d, kx, ky, kz, c2x, c2y, c2z, 5
 
-    # u = n1 x n2 computed as n1 x (n2 - sigma n1): accurate to relative rounding even when the
-    # normals are (anti)parallel up to a tiny angle
-    sig = 1.0 if n1x * n2x + n1y * n2y + n1z * n2z >= 0.0 else -1.0
-    mx = n2x - sig * n1x
-    my = n2y - sig * n1y
-    mz = n2z - sig * n1z
-    ux = n1y * mz - n1z * my
-    uy = n1z * mx - n1x * mz
-    uz = n1x * my - n1y * mx
-    sn = math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz, sn = normal_cross(n1x, n1y, n1z, n2x, n2y, n2z)
 
     # ---- parallel planes ------------------------------------------------------------
     if sn < PARALLEL_TOL:

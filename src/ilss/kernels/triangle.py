@@ -67,7 +67,7 @@ import math
 
 import numba
 
-from ilss.kernels.geometry import PARALLEL_TOL, point_disk
+from ilss.kernels.geometry import PARALLEL_TOL, normal_cross, point_disk
 
 __all__ = [
     "EDGE_AB",
@@ -318,16 +318,8 @@ def disk_triangle(cx, cy, cz, nx, ny, nz, R, ax, ay, az, bx, by, bz, qx, qy, qz,
 
     hc = wx * (cx - ax) + wy * (cy - ay) + wz * (cz - az)
 
-    # u = n x w computed as n x (w - sigma n): accurate to relative rounding for (anti)parallel normals
     nw = nx * wx + ny * wy + nz * wz
-    sig = 1.0 if nw >= 0.0 else -1.0
-    mx = wx - sig * nx
-    my = wy - sig * ny
-    mz = wz - sig * nz
-    ux = ny * mz - nz * my
-    uy = nz * mx - nx * mz
-    uz = nx * my - ny * mx
-    sn = math.sqrt(ux * ux + uy * uy + uz * uz)
+    ux, uy, uz, sn = normal_cross(nx, ny, nz, wx, wy, wz)
 
     # ---- parallel planes ------------------------------------------------------------
     if sn < PARALLEL_TOL:
