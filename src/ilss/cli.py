@@ -24,17 +24,26 @@ def _console():
 
 
 def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool,
-         base_dir: Path | None = None) -> int:
+         base_dir: Path | None = None, resume: bool = False, command: str = "") -> int:
     from .progress import ProgressBar
-    from .simulation import ResultsReporter, Simulation, SimulationStopped
+    from .simulation import CheckpointReporter, ResultsReporter, Simulation, SimulationStopped
 
     con = _console()
     path = outdir / "results.nc"
-    if path.exists() and not overwrite:
-        raise ScenarioError(f"{path} exists: choose another output folder (-o) or pass --overwrite")
-    sim = Simulation(scenario, threads=threads, base_dir=base_dir)
-    sim.reporters.append(ResultsReporter(sim, path))
-    if not quiet:
+    ckpt = outdir / "checkpoint.npz"
+    if resume:
+        sim, results = _resume(scenario, outdir, threads, con)
+    else:
+        if path.exists() and not overwrite:
+            raise ScenarioError(f"{path} exists: choose another output folder (-o), pass --overwrite, or --resume "
+                                "to continue it from its last checkpoint")
+        ckpt.unlink(missing_ok=True)
+        sim = Simulation(scenario, threads=threads, base_dir=base_dir)
+        results = ResultsReporter(sim, path)
+    out = scenario.output
+    sim.reporters.append(results)
+    sim.reporters.append(CheckpointReporter(sim, ckpt, results, out.checkpoint_every_steps, out.checkpoint_wall_s))
+    if not quiet and not resume:
         conc = "" if sim.concentration != sim.concentration else f", concentration {sim.concentration:.3f}"
         con.print(f"[bold]{scenario.name}[/]: {sim.n} floes{conc}, dt = {sim.dt:.3g} s "
                   f"(contact duration {sim.timestep.contact_duration:.3g} s), {sim.threads} threads, "
@@ -54,7 +63,8 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
         con.print(f"[red]error:[/] {err}\nResults up to that moment are kept in {path}.")
         return EXIT_UNSTABLE
     except KeyboardInterrupt:
-        con.print(f"interrupted; results so far are in {path}")
+        con.print(f"interrupted at t = {sim.time:.6g} s; results so far are in {path}, checkpoint in {ckpt}.\n"
+                  f"Continue with: {command or 'ilss run SCENARIO'} -o {outdir} --resume")
         return 130
     except BaseException:
         con.print(f"[red]the run failed[/]; results up to that moment are kept in {path}")
@@ -66,6 +76,29 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
                   f"kinetic energy {et + er:.4g} J, {sim.rebuilds} neighbour-list builds")
         _print_resistance(con, path)
     return 0
+
+
+def _resume(scenario: Scenario, outdir: Path, threads: int | None, con):
+    """The Simulation and results reporter continued from outdir's checkpoint."""
+    import os
+    import shutil
+
+    from .checkpoint import load_checkpoint
+    from .simulation import ResultsReporter, results_copy
+
+    ckpt = outdir / "checkpoint.npz"
+    if not ckpt.exists():
+        raise ScenarioError(f"{ckpt}: no checkpoint to resume from (run without --resume to start afresh)")
+    sim, outputs = load_checkpoint(ckpt, threads)
+    if sim.scenario.to_toml() != scenario.to_toml():
+        raise ScenarioError(f"{ckpt} was written for a different scenario than the one given; resume with the "
+                            "same scenario file, or start afresh in another folder")
+    # the results file as it was at the checkpoint (the live one may have been cut off mid-write)
+    tmp = outdir / "results.nc.tmp"
+    shutil.copyfile(results_copy(ckpt), tmp)
+    os.replace(tmp, outdir / "results.nc")
+    con.print(f"resuming {scenario.name} at t = {sim.time:.6g} s (step {sim.step_count}) from {ckpt}")
+    return sim, ResultsReporter(sim, outdir / "results.nc", resume=outputs)
 
 
 def _print_resistance(con, path: Path) -> None:
@@ -138,12 +171,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--threads", type=int, default=None,
                    help="Numba threads (default: one per 2000 floes, at most the cores)")
     r.add_argument("--overwrite", action="store_true", help="replace an existing results file")
+    r.add_argument("--resume", action="store_true",
+                   help="continue the run in the output folder from its last checkpoint")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     d = sub.add_parser("demo", help="run a built-in scenario (default: 'default')")
     d.add_argument("name", nargs="?", default="default", help="built-in scenario name")
     d.add_argument("-o", "--output", default="demo-out", help="output folder (default: demo-out)")
     d.add_argument("--threads", type=int, default=None)
     d.add_argument("--list", action="store_true", help="list the built-in scenarios")
+    d.add_argument("--resume", action="store_true", help="continue the demo in the output folder from its checkpoint")
     d.add_argument("-q", "--quiet", action="store_true")
     c = sub.add_parser("check", help="validate a scenario without running it")
     c.add_argument("scenario")
@@ -159,13 +195,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "run":
             return _run(load_scenario(args.scenario), Path(args.output), args.threads, args.quiet, args.overwrite,
-                        Path(args.scenario).parent)
+                        Path(args.scenario).parent, args.resume, f"ilss run {args.scenario}")
         if args.command == "demo":
             if args.list:
                 for name, text in builtin_scenarios().items():
                     print(f"{name:12s} {text}")
                 return 0
-            return _run(builtin_scenario(args.name), Path(args.output), args.threads, args.quiet, overwrite=True)
+            return _run(builtin_scenario(args.name), Path(args.output), args.threads, args.quiet, overwrite=True,
+                        resume=args.resume, command=f"ilss demo {args.name}")
         if args.command == "check":
             return _check(args.scenario)
         if args.command == "verify":

@@ -76,9 +76,13 @@ _STRUCTURE_SERIES = {
 class ResultsFile:
     """Writer of one run's results; frames and samples are appended and flushed as they come."""
 
-    def __init__(self, path: str | Path, sim) -> None:
+    def __init__(self, path: str | Path, sim, resume: tuple[int, int] | None = None) -> None:
+        """A new file, or with resume = (samples, frames) the existing one cut back to that many and reopened."""
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        if resume is not None:
+            self._reopen(*resume)
+            return
         self._f = h5netcdf.File(self.path, "w")
         f = self._f
         n = sim.n
@@ -130,6 +134,25 @@ class ResultsFile:
         self.frames = 0
         self.samples = 0
         f.flush()
+
+    def _reopen(self, samples: int, frames: int) -> None:
+        """Append mode: drop what was written after the checkpoint (it will be written again)."""
+        if not self.path.exists():
+            raise FileNotFoundError(f"{self.path}: the results file to resume is missing")
+        self._f = h5netcdf.File(self.path, "a")
+        if self._f.dimensions["sample"].size < samples or self._f.dimensions["frame"].size < frames:
+            raise ValueError(f"{self.path} holds fewer samples/frames than the checkpoint says were written")
+        self._f.resize_dimension("sample", samples)
+        self._f.resize_dimension("frame", frames)
+        self._f.attrs["status"] = "running"
+        self.samples, self.frames = samples, frames
+        self._f.flush()
+
+    def sync(self) -> None:
+        """Close and reopen the file, so that it is complete and consistent on disk (a flush is not enough
+        for HDF5: a copy taken after a flush may not open)."""
+        self._f.close()
+        self._f = h5netcdf.File(self.path, "a")
 
     def write_frame(self, sim) -> None:
         """Append the current 3D state as one frame."""

@@ -222,6 +222,11 @@ class Output(_Section):
 
     frame_interval_s: float = Field(1.0, gt=0, description="Interval between 3D frames [s].")
     series_interval_s: float = Field(0.1, gt=0, description="Interval between time-series samples [s].")
+    checkpoint_wall_s: float = Field(
+        300.0, ge=0, description="Write a checkpoint (for --resume) every this many seconds of wall-clock time; "
+        "0: only when the run is interrupted.")
+    checkpoint_every_steps: int = Field(
+        0, ge=0, description="Also write a checkpoint every this many time steps; 0: not by steps.")
 
 
 class Guard(_Section):

@@ -12,6 +12,10 @@ Every part of a step is a Numba kernel over flat arrays; Python only sequences t
 from __future__ import annotations
 
 import math
+import os
+import shutil
+import signal
+import threading
 import time as wallclock
 from dataclasses import dataclass
 from pathlib import Path
@@ -449,19 +453,25 @@ class Simulation:
 
     # -- running ------------------------------------------------------------------
     def run(self, duration: float | None = None, progress=None) -> None:
-        """Run for ``duration`` seconds (default: the scenario's), calling reporters and the guard.
+        """Run to the scenario's end time (or for ``duration`` more seconds), calling reporters and the guard.
 
-        Reporters have ``every`` (steps) and ``report(sim)``. If the run goes unstable or is
-        interrupted, every reporter is closed with that status (what was written stays) and the
-        exception is re-raised; after a normal run call close() (or use ``with Simulation(...)``).
+        Reporters have ``every`` (steps) and ``report(sim)``. SIGINT and SIGTERM (in the main thread)
+        stop the run at the next step boundary: reporters with ``final(sim)`` (checkpoints) write one
+        more, every reporter is closed with the status and KeyboardInterrupt is raised. If the run
+        goes unstable or fails, the reporters are closed with that status (what was written stays)
+        and the exception is re-raised; after a normal run call close() (or use ``with Simulation(...)``).
         """
-        duration = self.scenario.time.duration_s if duration is None else duration
-        nsteps = int(round(duration / self.dt))
+        if duration is None:
+            nsteps = max(0, int(round(self.scenario.time.duration_s / self.dt)) - self.step_count)
+        else:
+            nsteps = int(round(duration / self.dt))
         reporters = list(self.reporters)
         if self.step_count == 0:
             for rep in reporters:
                 rep.report(self)
         t0 = wallclock.perf_counter()
+        stop: list[int] = []
+        previous = _catch_signals(stop)
         try:
             done = 0
             while done < nsteps:
@@ -475,18 +485,26 @@ class Simulation:
                         rep.report(self)
                 if progress is not None:
                     progress(self, done, nsteps, wallclock.perf_counter() - t0)
+                if stop:
+                    for rep in reporters:
+                        if hasattr(rep, "final"):
+                            rep.final(self)
+                    raise KeyboardInterrupt(signal.Signals(stop[0]).name)
         except SimulationUnstable as err:
             self.close(f"unstable: {err}")
             raise
         except SimulationStopped as err:
             self.close(str(err))
             raise
-        except KeyboardInterrupt:
-            self.close(f"interrupted at t = {self.time:.6g} s")
+        except KeyboardInterrupt as err:
+            how = f" by {err.args[0]}, checkpoint written" if stop else ""
+            self.close(f"interrupted at t = {self.time:.6g} s (step {self.step_count}){how}")
             raise
         except BaseException as err:
             self.close(f"failed at t = {self.time:.6g} s: {type(err).__name__}: {err}")
             raise
+        finally:
+            _restore_signals(previous)
 
     def close(self, status: str = "complete") -> None:
         """Close every reporter that can be closed, recording the run's status."""
@@ -506,10 +524,33 @@ class Simulation:
             self.close(f"failed: {kind.__name__}: {value}")
 
 
+def results_copy(checkpoint) -> Path:
+    """Where the copy of the results file that goes with a checkpoint lives."""
+    checkpoint = Path(checkpoint)
+    return checkpoint.with_name(checkpoint.stem + ".results.nc")
+
+
+def _catch_signals(stop: list[int]) -> dict:
+    """SIGINT/SIGTERM append their number to ``stop`` instead of interrupting (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        previous[sig] = signal.signal(sig, lambda number, frame: stop.append(number))
+    return previous
+
+
+def _restore_signals(previous: dict) -> None:
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
+
+
 class ResultsReporter:
     """Writes frames and time-series samples into the results file at the scenario's intervals."""
 
-    def __init__(self, sim: Simulation, path, frame_interval_s=None, series_interval_s=None) -> None:
+    def __init__(self, sim: Simulation, path, frame_interval_s=None, series_interval_s=None,
+                 resume: dict | None = None) -> None:
+        """resume = the outputs of a checkpoint: continue the files from there (what came after is dropped)."""
         from .results import ResultsFile
 
         out = sim.scenario.output
@@ -518,8 +559,14 @@ class ResultsReporter:
         self.frame_every = max(1, round(frame / sim.dt))
         self.series_every = max(1, round(series / sim.dt))
         self.every = math.gcd(self.frame_every, self.series_every)
-        self.file = ResultsFile(path, sim)
-        self.csv = [LoadsCsv(Path(path).parent / f"loads_{b.name}.csv") for b in sim.structures.bodies]
+        self.file = ResultsFile(path, sim, None if resume is None else (resume["samples"], resume["frames"]))
+        offsets = [None] * sim.structures.n if resume is None else resume["csv"]
+        self.csv = [LoadsCsv(Path(path).parent / f"loads_{b.name}.csv", at) for b, at in
+                    zip(sim.structures.bodies, offsets)]
+
+    def outputs(self) -> dict:
+        """What has been written so far (for a checkpoint)."""
+        return {"samples": self.file.samples, "frames": self.file.frames, "csv": [c.tell() for c in self.csv]}
 
     def report(self, sim: Simulation) -> None:
         if sim.step_count % self.series_every == 0:
@@ -537,15 +584,66 @@ class ResultsReporter:
             csv.close()
 
 
+class CheckpointReporter:
+    """Writes a checkpoint every ``every_steps`` steps and/or every ``wall_s`` seconds of wall time.
+
+    Checkpoints fall on the results reporter's sample steps; ``final()`` writes one at any step
+    (run() calls it when interrupted). With the state goes a copy of the results file as it is at
+    that moment (``<checkpoint>.results.nc``): an HDF5 file cut off in the middle of a write (a
+    SIGKILL, a power cut) may not open again, and the copy is what a resume starts from.
+    """
+
+    def __init__(self, sim: Simulation, path, results: ResultsReporter, every_steps: int = 0,
+                 wall_s: float = 0.0) -> None:
+        """every_steps, wall_s: 0 turns that trigger off."""
+        self.path = Path(path)
+        self.results = results
+        self.every = results.series_every
+        self.every_steps = every_steps
+        self.wall_s = wall_s
+        self.last_step = sim.step_count
+        self.last_wall = wallclock.monotonic()
+        self.written = 0
+
+    def report(self, sim: Simulation) -> None:
+        due_steps = self.every_steps > 0 and sim.step_count - self.last_step >= self.every_steps
+        due_wall = self.wall_s > 0 and wallclock.monotonic() - self.last_wall >= self.wall_s
+        if due_steps or due_wall:
+            self.final(sim)
+
+    def final(self, sim: Simulation) -> None:
+        from .checkpoint import save_checkpoint
+
+        self.results.file.sync()
+        copy = results_copy(self.path)
+        shutil.copyfile(self.results.file.path, copy.with_name(copy.name + ".tmp"))
+        os.replace(copy.with_name(copy.name + ".tmp"), copy)
+        save_checkpoint(sim, self.path, self.results.outputs())
+        self.last_step = sim.step_count
+        self.last_wall = wallclock.monotonic()
+        self.written += 1
+
+
 class LoadsCsv:
     """One structure's load time series as CSV: interval means at each series sample, flushed per line."""
 
     HEADER = "time_s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,contacts"
 
-    def __init__(self, path) -> None:
+    def __init__(self, path, resume_at: int | None = None) -> None:
+        """A new file, or the existing one cut back to resume_at bytes and appended to."""
         self.path = Path(path)
-        self._f = self.path.open("w", encoding="utf-8")
-        self._f.write(self.HEADER + "\n")
+        if resume_at is None:
+            self._f = self.path.open("w", encoding="utf-8")
+            self._f.write(self.HEADER + "\n")
+            self._f.flush()
+        else:
+            self._f = self.path.open("r+", encoding="utf-8")
+            self._f.truncate(resume_at)
+            self._f.seek(resume_at)
+
+    def tell(self) -> int:
+        """Bytes written so far."""
+        return self._f.tell()
 
     def write(self, time: float, load: np.ndarray) -> None:
         """load = (Fx, Fy, Fz, Mx, My, Mz, contacts) [N, N m, -]."""

@@ -1,0 +1,94 @@
+"""Checkpoints: everything a Simulation needs to continue bit for bit, in one .npz written atomically.
+
+A checkpoint holds every array and number of the Simulation and of its StructureSet (positions,
+velocities, angular momenta, quaternions, forces of the current step, the pair list with its
+tangential springs, the floe-structure spring slots, load sums, body motion), the body meshes,
+the scenario as TOML, and how much of the results file and the load CSVs belonged to that moment.
+It is written to a temporary file in the same folder and renamed over the old one, so a crash
+leaves either the previous checkpoint or the new one, never half of one.
+
+    save_checkpoint(sim, path, outputs)     # outputs: {"samples": k, "frames": m, "csv": [bytes, ...]}
+    sim, outputs = load_checkpoint(path)    # a Simulation at the saved step
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .floes import FloeSet
+from .mesh import TriMesh
+from .scenario import parse_scenario
+from .structures import Body
+
+#: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates)
+_DERIVED = {"scenario", "floes", "structures", "reporters", "timestep", "tables", "wave_dir", "threads"}
+_SCALARS = (bool, int, float, np.integer, np.floating, np.bool_)
+
+
+def _state(obj, skip=()) -> tuple[dict[str, np.ndarray], dict[str, object]]:
+    arrays, scalars = {}, {}
+    for name, value in vars(obj).items():
+        if name in skip:
+            continue
+        if isinstance(value, np.ndarray):
+            arrays[name] = value
+        elif isinstance(value, _SCALARS):
+            scalars[name] = value.item() if isinstance(value, np.generic) else value
+        elif isinstance(value, list) and all(isinstance(v, float) for v in value):
+            scalars[name] = list(value)
+    return arrays, scalars
+
+
+def save_checkpoint(sim, path, outputs: dict) -> Path:
+    """Write the state of ``sim`` to ``path`` (.npz) atomically; ``outputs`` says what was written so far."""
+    path = Path(path)
+    arrays, scalars = _state(sim, _DERIVED)
+    st_arrays, st_scalars = _state(sim.structures, {"bodies", "surge", "moving"})
+    data = {f"sim.{k}": v for k, v in arrays.items()}
+    data.update({f"structures.{k}": v for k, v in st_arrays.items()})
+    for k, body in enumerate(sim.structures.bodies):
+        data[f"body{k}.vertices"] = body.mesh.vertices
+        data[f"body{k}.triangles"] = body.mesh.triangles
+    meta = {"scalars": scalars, "structure_scalars": st_scalars, "outputs": outputs,
+            "scenario": sim.scenario.to_toml(), "density": float(np.median(sim.m / sim.vol))}
+    data["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        np.savez(fh, **data)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    return path
+
+
+def load_checkpoint(path, threads: int | None = None):
+    """(Simulation at the saved step, outputs dict) from a checkpoint written by save_checkpoint."""
+    from .simulation import Simulation
+
+    with np.load(Path(path)) as npz:
+        data = {k: npz[k] for k in npz.files}
+    meta = json.loads(data.pop("meta").tobytes().decode())
+    scenario = parse_scenario(meta["scenario"], f"{path} (scenario)")
+    sim_arrays = {k[4:]: v for k, v in data.items() if k.startswith("sim.")}
+    st_arrays = {k[11:]: v for k, v in data.items() if k.startswith("structures.")}
+    floes = FloeSet.from_arrays(sim_arrays["R"], sim_arrays["r"], meta["density"], sim_arrays["x"],
+                                sim_arrays["q"], sim_arrays["v"], sim_arrays["w"])
+    bodies = []
+    for k, st in enumerate(scenario.structures):
+        mesh = TriMesh(data[f"body{k}.vertices"], data[f"body{k}.triangles"], st.name)
+        bodies.append(Body(st.name, mesh, np.array(st.position_m, float), st.heading_deg,
+                           np.array(st.reference_point_m, float), st.motion, st.friction))
+    sim = Simulation(scenario, floes=floes, threads=threads, bodies=bodies)
+    for name, value in sim_arrays.items():
+        setattr(sim, name, value.copy())
+    for name, value in meta["scalars"].items():
+        setattr(sim, name, value)
+    for name, value in st_arrays.items():
+        setattr(sim.structures, name, value.copy())
+    for name, value in meta["structure_scalars"].items():
+        setattr(sim.structures, name, value)
+    return sim, meta["outputs"]

@@ -1,0 +1,102 @@
+"""Checkpoints: a run killed (SIGKILL) or interrupted (SIGINT) and resumed ends bit for bit as an uninterrupted one."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import tomli_w
+import xarray as xr
+
+SCENARIO = {
+    "name": "restart", "seed": 5,
+    "domain": {"x_min": -10.0, "x_max": 50.0, "y_min": -10.0, "y_max": 10.0, "z_min": -4.0, "z_max": 3.0,
+               "periodic_x": False, "periodic_y": True},
+    "ice": {"concentration": 0.6, "thickness_m": 0.3, "region": {"x_min": 8.0, "x_max": 48.0},
+            "drift_m_s": [-0.3, 0.0, 0.0],
+            "diameter": {"distribution": "lognormal", "mean_m": 1.8, "spread_m": 0.5, "min_m": 1.0, "max_m": 3.5}},
+    "water": {"current_m_s": [-0.2, 0.05, 0.0]},
+    "contact": {"youngs_modulus_Pa": 1.0e8},
+    "structures": [{"name": "barge", "shape": {"kind": "icebreaker", "length_m": 12.0, "beam_m": 3.0,
+                                               "draught_m": 1.0, "depth_m": 2.0},
+                    "motion": {"kind": "constant", "speed_m_s": 1.0}}],
+    "time": {"duration_s": 4.0, "steps_per_contact": 15},
+    "output": {"frame_interval_s": 0.5, "series_interval_s": 0.05, "checkpoint_every_steps": 1000,
+               "checkpoint_wall_s": 0.0},
+}
+FRAME_VARS = ("position", "quaternion", "velocity", "angular_velocity", "frame_time", "structure_position")
+SERIES_VARS = ("time", "kinetic_energy", "contacts", "structure_force", "structure_moment", "panel_normal_force")
+
+
+def _ilss(*args, wait=True):
+    cmd = [sys.executable, "-m", "ilss.cli", "run", *args, "-q", "--threads", "1"]
+    if wait:
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    root = tmp_path_factory.mktemp("restart")
+    (root / "s.toml").write_text(tomli_w.dumps(SCENARIO))
+    res = _ilss(str(root / "s.toml"), "-o", str(root / "ref"))
+    assert res.returncode == 0, res.stderr
+    return root
+
+
+def _stop_after_checkpoint(root, out, how, delay):
+    proc = _ilss(str(root / "s.toml"), "-o", str(out), wait=False)
+    ckpt = out / "checkpoint.npz"
+    t0 = time.monotonic()
+    while not ckpt.exists():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() - t0 < 300
+        time.sleep(0.02)
+    time.sleep(delay)
+    proc.send_signal(how)
+    proc.wait(timeout=120)
+    return proc
+
+
+def _same_results(a, b):
+    da, db = xr.open_dataset(a / "results.nc"), xr.open_dataset(b / "results.nc")
+    assert db.attrs["status"] == "complete"
+    for name in FRAME_VARS + SERIES_VARS:
+        np.testing.assert_array_equal(da[name].values, db[name].values, err_msg=name)
+    assert np.all(np.diff(db["time"].values) > 0)  # every sample exactly once
+    assert (a / "loads_barge.csv").read_text() == (b / "loads_barge.csv").read_text()
+
+
+def test_sigkill_at_a_random_step_then_resume_is_bitwise_identical(reference):
+    delay = float(np.random.default_rng(int(time.time())).uniform(0.0, 1.5))
+    out = reference / "killed"
+    proc = _stop_after_checkpoint(reference, out, signal.SIGKILL, delay)
+    assert proc.returncode == -signal.SIGKILL, f"the run ended before the kill (delay {delay:.2f} s)"
+    res = _ilss(str(reference / "s.toml"), "-o", str(out), "--resume")
+    assert res.returncode == 0, res.stderr
+    _same_results(reference / "ref", out)
+
+
+def test_sigint_writes_a_checkpoint_and_says_how_to_resume(reference):
+    out = reference / "interrupted"
+    proc = _stop_after_checkpoint(reference, out, signal.SIGINT, 0.3)
+    err = proc.stderr.read()
+    assert proc.returncode == 130 and "--resume" in err
+    status = xr.open_dataset(out / "results.nc").attrs["status"]
+    assert status.startswith("interrupted") and "SIGINT" in status and "checkpoint written" in status
+    res = _ilss(str(reference / "s.toml"), "-o", str(out), "--resume")
+    assert res.returncode == 0, res.stderr
+    _same_results(reference / "ref", out)
+
+
+def test_resume_refuses_another_scenario_or_a_missing_checkpoint(reference, tmp_path):
+    other = dict(SCENARIO, seed=6)
+    (tmp_path / "o.toml").write_text(tomli_w.dumps(other))
+    res = _ilss(str(tmp_path / "o.toml"), "-o", str(reference / "ref"), "--resume")
+    assert res.returncode == 2 and "different scenario" in res.stderr
+    res = _ilss(str(tmp_path / "o.toml"), "-o", str(tmp_path / "none"), "--resume")
+    assert res.returncode == 2 and "no checkpoint" in res.stderr
+    assert os.path.exists(reference / "ref" / "results.nc")
