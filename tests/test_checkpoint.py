@@ -100,3 +100,24 @@ def test_resume_refuses_another_scenario_or_a_missing_checkpoint(reference, tmp_
     res = _ilss(str(tmp_path / "o.toml"), "-o", str(tmp_path / "none"), "--resume")
     assert res.returncode == 2 and "no checkpoint" in res.stderr
     assert os.path.exists(reference / "ref" / "results.nc")
+
+
+def test_results_file_can_be_read_while_the_run_writes_it(reference):
+    out = reference / "live"
+    proc = _ilss(str(reference / "s.toml"), "-o", str(out), wait=False)
+    try:
+        time.sleep(0.5)
+        t0 = time.monotonic()
+        while True:  # the file is complete on disk at start-up, then every few seconds
+            assert proc.poll() is None, proc.stderr.read()
+            try:
+                ds = xr.open_dataset(out / "results.nc", engine="h5netcdf")
+                break
+            except (OSError, KeyError):
+                assert time.monotonic() - t0 < 60
+                time.sleep(0.1)
+        assert ds.attrs["status"] == "running" and ds.sizes["floe"] > 10
+        ds.close()
+    finally:
+        proc.wait(timeout=300)
+    assert proc.returncode == 0

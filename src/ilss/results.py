@@ -9,6 +9,7 @@ scenario as TOML text and ``status`` says whether the run completed.
 
 from __future__ import annotations
 
+import time as wallclock
 from pathlib import Path
 
 import h5netcdf
@@ -43,6 +44,10 @@ _SERIES = {
     "wall_force": (("sample", "wall", "xyz"), "N", "force of the ice on each wall"),
     "submerged_volume": (("sample",), "m3", "total submerged ice volume"),
 }
+#: the writer takes no HDF5 file lock, so that a reader (xarray.open_dataset) can open the file mid-run
+_WRITE = {"locking": False}
+#: a complete, consistent file on disk at least this often while a run writes [s of wall time]
+SYNC_EVERY_S = 5.0
 #: per-panel series: large and sparse, so stored compressed
 _COMPRESSED = {"panel_normal_force"}
 # with structures
@@ -83,7 +88,7 @@ class ResultsFile:
         if resume is not None:
             self._reopen(*resume)
             return
-        self._f = h5netcdf.File(self.path, "w")
+        self._f = h5netcdf.File(self.path, "w", **_WRITE)
         f = self._f
         n = sim.n
         st = sim.structures
@@ -133,26 +138,27 @@ class ResultsFile:
             f["structure_heading"][:] = [b.heading_deg for b in st.bodies]
         self.frames = 0
         self.samples = 0
-        f.flush()
+        self.sync()
 
     def _reopen(self, samples: int, frames: int) -> None:
         """Append mode: drop what was written after the checkpoint (it will be written again)."""
         if not self.path.exists():
             raise FileNotFoundError(f"{self.path}: the results file to resume is missing")
-        self._f = h5netcdf.File(self.path, "a")
+        self._f = h5netcdf.File(self.path, "a", **_WRITE)
         if self._f.dimensions["sample"].size < samples or self._f.dimensions["frame"].size < frames:
             raise ValueError(f"{self.path} holds fewer samples/frames than the checkpoint says were written")
         self._f.resize_dimension("sample", samples)
         self._f.resize_dimension("frame", frames)
         self._f.attrs["status"] = "running"
         self.samples, self.frames = samples, frames
-        self._f.flush()
+        self.sync()
 
     def sync(self) -> None:
         """Close and reopen the file, so that it is complete and consistent on disk (a flush is not enough
         for HDF5: a copy taken after a flush may not open)."""
         self._f.close()
-        self._f = h5netcdf.File(self.path, "a")
+        self._f = h5netcdf.File(self.path, "a", **_WRITE)
+        self._synced = wallclock.monotonic()
 
     def write_frame(self, sim) -> None:
         """Append the current 3D state as one frame."""
@@ -203,7 +209,10 @@ class ResultsFile:
             f["panel_normal_force"][k] = panel
         f["time"][k] = sim.time  # last: a sample with a time is complete
         self.samples += 1
-        f.flush()
+        if wallclock.monotonic() - self._synced > SYNC_EVERY_S:
+            self.sync()
+        else:
+            f.flush()
 
     def close(self, status: str = "complete") -> None:
         """Record the run's status and close the file (everything written stays)."""
