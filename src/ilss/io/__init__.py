@@ -1,0 +1,1 @@
+"""File formats: the original program's files (3DA animation, parameter file), ParaView export."""
