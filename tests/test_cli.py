@@ -60,3 +60,43 @@ def test_run_refuses_to_overwrite_results(tmp_path, capsys):
     assert main(["run", str(sc), "-o", str(tmp_path / "out"), "-q"]) == EXIT_BAD_INPUT
     assert "exists" in capsys.readouterr().err and old.read_bytes() == b"earlier results"
     assert main(["run", str(sc), "-o", str(tmp_path / "out"), "-q", "--overwrite"]) == 0
+
+
+def test_export_3da_and_vtk_and_read_them_back(tmp_path, capsys):
+    from ilss.io.threeda import read_3da
+
+    sc = tmp_path / "s.toml"
+    sc.write_text("[domain]\nx_max = 40.0\ny_max = 40.0\n[time]\nduration_s = 0.1\n[output]\nframe_interval_s = 0.05\n")
+    assert main(["run", str(sc), "-o", str(tmp_path / "out"), "-q"]) == 0
+    results = tmp_path / "out" / "results.nc"
+    assert main(["export", str(results), "--3da", str(tmp_path / "ANIMATION"), "--vtk", str(tmp_path / "pv")]) == 0
+    anim = read_3da(tmp_path / "ANIMATION")
+    assert len(anim.frames) == 3 and len(anim.frames[0].ids) > 10
+    assert (tmp_path / "pv" / "ilss.pvd").exists()
+    assert main(["export", str(results)]) == EXIT_BAD_INPUT
+    assert main(["export", str(tmp_path / "missing.nc"), "--3da", "x"]) == EXIT_BAD_INPUT
+    assert "missing.nc" in capsys.readouterr().err
+
+
+def test_convert_a_parameter_file_with_a_hull(tmp_path, capsys):
+    from ilss.hullforms import box
+    from ilss.mesh import write_ilss_hull
+    from ilss.scenario import load_scenario
+
+    write_ilss_hull(box((-10, -3, -2), (10, 3, 1)), tmp_path / "hull.txt")
+    (tmp_path / "PARAMS").write_text("Experiment duration 30\nr1disk = 1.5\nr2disk = 0.25\nreflection coefficient 0.4\n"
+                                     "ship speed 1.0\n")
+    (tmp_path / "sub").mkdir()
+    out = tmp_path / "sub" / "scenario.toml"
+    assert main(["convert", str(tmp_path / "PARAMS"), str(tmp_path / "hull.txt"), "-o", str(out)]) == 0
+    sc = load_scenario(out)
+    assert sc.time.duration_s == 30 and sc.ice.thickness_m == 0.5 and sc.contact.restitution == 0.4
+    assert sc.ice.diameter.mean_m == 3.5 and sc.structures[0].motion.speed_m_s == 1.0
+    from ilss.structures import build_bodies
+
+    (body,) = build_bodies(sc, out.parent)  # the hull path is found from the scenario's folder
+    assert len(body.mesh.triangles) == 12
+    (tmp_path / "BAD").write_text("reflection coefficent 0.4\n")
+    assert main(["convert", str(tmp_path / "BAD")]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "line 1" in err and "reflection coefficient" in err

@@ -185,6 +185,14 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("scenario")
     v = sub.add_parser("verify", help="run the physics checks against analytic solutions")
     v.add_argument("only", nargs="*", help="names of checks to run (default: all)")
+    e = sub.add_parser("export", help="write a results file as a 3DA ANIMATION file and/or ParaView files")
+    e.add_argument("results", help="results file (results.nc)")
+    e.add_argument("--3da", dest="threeda", metavar="FILE", help="the original program's ANIMATION text format")
+    e.add_argument("--vtk", metavar="DIR", help="ParaView: .vtp per frame and an ilss.pvd collection")
+    k = sub.add_parser("convert", help="turn an ILSS parameter file (and hull file) into a scenario TOML")
+    k.add_argument("params", help="the original program's parameter file")
+    k.add_argument("hull", nargs="?", default=None, help="hull file (ILSS format, STL, OBJ, PLY)")
+    k.add_argument("-o", "--output", default=None, help="scenario file to write (default: print it)")
     s = sub.add_parser("scenario-doc", help="print the scenario reference (Markdown)")
     s.add_argument("-o", "--output", default=None, help="write to this file")
     return p
@@ -207,6 +215,23 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args.scenario)
         if args.command == "verify":
             return _verify(args.only)
+        if args.command == "export":
+            return _export(Path(args.results), args.threeda, args.vtk)
+        if args.command == "convert":
+            import os
+
+            from .io.params import convert
+
+            hull = args.hull
+            if hull and args.output:  # the scenario finds its mesh relative to its own folder
+                hull = os.path.relpath(os.path.abspath(hull), os.path.dirname(os.path.abspath(args.output)))
+            text = convert(args.params, hull)
+            if args.output:
+                Path(args.output).write_text(text, encoding="utf-8")
+                print(f"wrote {args.output}")
+            else:
+                print(text)
+            return 0
         if args.command == "scenario-doc":
             from .scenario_doc import scenario_reference
 
@@ -216,9 +241,37 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 print(text)
             return 0
-    except ScenarioError as err:
+    except _bad_input() as err:
         print(f"error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    return 0
+
+
+def _bad_input() -> tuple[type[Exception], ...]:
+    """The errors that mean bad input (a message for the user, no traceback)."""
+    from .io.params import ParamsError
+    from .io.threeda import ThreeDAError
+    from .mesh import MeshError
+
+    return ScenarioError, ParamsError, ThreeDAError, MeshError, FileNotFoundError
+
+
+def _export(results: Path, threeda: str | None, vtk_dir: str | None) -> int:
+    """ilss export: the results file as 3DA and/or ParaView files."""
+    if not results.exists():
+        raise FileNotFoundError(f"{results}: no such results file")
+    if threeda is None and vtk_dir is None:
+        raise ScenarioError("ilss export: say what to write: --3da FILE and/or --vtk DIR")
+    if threeda is not None:
+        from .io.threeda import export_3da
+
+        frames = export_3da(results, threeda)
+        print(f"wrote {threeda}: {frames} frames (3DA ANIMATION)")
+    if vtk_dir is not None:
+        from .io.vtk import export_vtk
+
+        pvd = export_vtk(results, vtk_dir)
+        print(f"wrote {pvd} (open it in ParaView)")
     return 0
 
 
