@@ -28,7 +28,10 @@ SCENARIO = {
                "checkpoint_wall_s": 0.0},
 }
 FRAME_VARS = ("position", "quaternion", "velocity", "angular_velocity", "frame_time", "structure_position")
-SERIES_VARS = ("time", "kinetic_energy", "contacts", "structure_force", "structure_moment", "panel_normal_force")
+SERIES_VARS = ("time", "kinetic_energy", "contacts", "structure_force", "structure_moment")
+#: per-panel interval means: a freshly compiled kernel and the same kernel loaded from Numba's cache were seen
+#: to differ in one panel by 1 ulp (the floe state stays bitwise equal), so these compare to 1e-13
+PANEL_RTOL = 1e-13
 
 
 def _ilss(*args, wait=True):
@@ -66,6 +69,8 @@ def _same_results(a, b):
     assert db.attrs["status"] == "complete"
     for name in FRAME_VARS + SERIES_VARS:
         np.testing.assert_array_equal(da[name].values, db[name].values, err_msg=name)
+    np.testing.assert_allclose(da["panel_normal_force"].values, db["panel_normal_force"].values, rtol=PANEL_RTOL,
+                               atol=PANEL_RTOL * float(np.abs(da["panel_normal_force"].values).max()))
     assert np.all(np.diff(db["time"].values) > 0)  # every sample exactly once
     assert (a / "loads_barge.csv").read_text() == (b / "loads_barge.csv").read_text()
 
