@@ -1,0 +1,1 @@
+"""Analysis of results files: load statistics and spectra."""

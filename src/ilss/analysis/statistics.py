@@ -1,0 +1,130 @@
+"""Load statistics of results-file signals: moments, percentiles, peak counts and Welch spectra.
+
+For a signal x(t) over a window [start_s, end_s] (inclusive): mean, standard deviation (population,
+ddof = 0), min, max, 95th/99th percentiles (numpy.percentile, linear), the number of peaks (local maxima
+above mean + 1 std, at least min_separation_s apart, scipy.signal.find_peaks) and the frequency of the
+largest Welch PSD value above 0 Hz. The Welch PSD is one-sided, in unit^2/Hz, so that
+integral PSD df = variance (Parseval).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+from scipy.signal import find_peaks, welch
+
+from ilss.loads import _load_direction, _open, steady_start
+from ilss.scenario import parse_scenario
+
+MIN_SPECTRUM_SAMPLES = 8
+
+
+@dataclass(frozen=True)
+class SignalStats:
+    """Statistics of one signal over a window [signal unit; s; Hz]."""
+
+    mean: float
+    std: float
+    min: float
+    max: float
+    p95: float
+    p99: float
+    peaks: int  # number of peaks: local maxima above mean + 1 std, at least min_separation_s apart
+    peak_frequency_Hz: float  # frequency of the largest Welch PSD value above 0 Hz (nan if too short)
+    samples: int
+    start_s: float  # time of the first sample in the window (nan if empty)
+    end_s: float  # time of the last sample in the window (nan if empty)
+
+
+STATS_FIELDS = tuple(f.name for f in fields(SignalStats))
+
+
+def _window(t, x, start_s, end_s) -> tuple[np.ndarray, np.ndarray]:
+    t = np.asarray(t, float)
+    x = np.asarray(x, float)
+    sel = np.ones(len(t), bool)
+    if start_s is not None:
+        sel &= t >= start_s
+    if end_s is not None:
+        sel &= t <= end_s
+    return t[sel], x[sel]
+
+
+def _dt(t: np.ndarray) -> float:
+    return float(np.median(np.diff(t)))
+
+
+def _spectrum(t: np.ndarray, x: np.ndarray, segment_s) -> tuple[np.ndarray, np.ndarray]:
+    n = len(x)
+    if n < MIN_SPECTRUM_SAMPLES:
+        return np.zeros(0), np.zeros(0)
+    dt = _dt(t)
+    nperseg = max(MIN_SPECTRUM_SAMPLES, n // 4) if segment_s is None else int(round(segment_s / dt))
+    nperseg = min(max(nperseg, MIN_SPECTRUM_SAMPLES), n)
+    return welch(x - x.mean(), fs=1.0 / dt, nperseg=nperseg, detrend="constant", scaling="density")
+
+
+def spectrum(t, x, start_s=None, end_s=None, segment_s=None) -> tuple[np.ndarray, np.ndarray]:
+    """(f [Hz], PSD [unit^2/Hz]) of x over the window, by scipy.signal.welch (Hann, 50 % overlap).
+
+    Uniform sampling with dt = median(diff(t)), fs = 1/dt; the mean is removed. Segment length
+    segment_s [s], default a quarter of the window; at least 8 samples, at most the window.
+    Frequency resolution df = fs/nperseg. Windows of fewer than 8 samples give empty arrays.
+    """
+    tw, xw = _window(t, x, start_s, end_s)
+    return _spectrum(tw, xw, segment_s)
+
+
+def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> SignalStats:
+    """Statistics of x(t) over start_s <= t <= end_s [s] (None: the whole record); see SignalStats.
+
+    An empty window gives nan statistics with samples = 0; fewer than 8 samples give a nan frequency.
+    """
+    tw, xw = _window(t, x, start_s, end_s)
+    n = len(xw)
+    if n == 0:
+        nan = float("nan")
+        return SignalStats(nan, nan, nan, nan, nan, nan, 0, nan, 0, nan, nan)
+    mean, std = float(xw.mean()), float(xw.std())
+    distance = max(1, int(round(min_separation_s / _dt(tw)))) if n > 1 else 1
+    peaks = len(find_peaks(xw, height=mean + std, distance=distance)[0]) if n > 2 else 0
+    f, psd = _spectrum(tw, xw, None)
+    pos = f > 0
+    peak_f = float(f[pos][np.argmax(psd[pos])]) if pos.any() else float("nan")
+    p95, p99 = np.percentile(xw, [95.0, 99.0])
+    return SignalStats(mean, std, float(xw.min()), float(xw.max()), float(p95), float(p99), int(peaks),
+                       peak_f, n, float(tw[0]), float(tw[-1]))
+
+
+QUANTITIES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz", "resistance")
+
+
+def structure_statistics(results, start_s=None) -> dict[str, dict[str, SignalStats]]:
+    """Per structure name: statistics of Fx, Fy, Fz [N], Mx, My, Mz [N m] and resistance [N].
+
+    resistance = F . e with e from loads._load_direction, as in loads.ice_resistance: -heading for a
+    moving body (R = -F . e_heading), the ice drift for a fixed one. Window: t >= start_s if given,
+    else loads.steady_start of each structure, to the end of the run.
+    """
+    ds = _open(results)
+    if "structure" not in ds.sizes:
+        return {}
+    names = ds.attrs["structure_names"].split(",")
+    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
+    t = ds["time"].values
+    force = ds["structure_force"].values
+    moment = ds["structure_moment"].values
+    out = {}
+    for k, name in enumerate(names):
+        start = float(start_s) if start_s is not None else steady_start(ds, k)[0]
+        e, _ = _load_direction(ds, k, sc)
+        signals = [force[:, k, i] for i in range(3)] + [moment[:, k, i] for i in range(3)] + [force[:, k] @ e]
+        out[name] = {q: signal_stats(t, s, start_s=start) for q, s in zip(QUANTITIES, signals)}
+    return out
+
+
+def stats_table(stats: dict[str, dict[str, SignalStats]]) -> list[dict]:
+    """Rows {"structure", "quantity", and every SignalStats field} for printing or HTML, in input order."""
+    return [{"structure": name, "quantity": q, **asdict(s)} for name, per in stats.items() for q, s in per.items()]
+
