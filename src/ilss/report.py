@@ -1,0 +1,379 @@
+"""A self-contained HTML load report of one results file.
+
+Every figure is a base64 PNG (matplotlib Agg) inside the page; the CSS is inline; the page has no
+scripts and no external links. Sections: scenario, histories, statistics, spectrum, pressure,
+field, formulas, run.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import importlib.util
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .loads import _load_direction, panel_pressure, steady_start
+from .scenario import parse_scenario
+
+_CSS = """
+body { font-family: sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
+h1 { border-bottom: 2px solid #246; }
+h2 { color: #246; border-bottom: 1px solid #ccc; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; }
+th { background: #eef; }
+td.l, th.l { text-align: left; }
+img { max-width: 100%; display: block; margin: 0.5em 0; }
+pre { background: #f6f6f6; padding: 0.5em; font-size: 0.8em; overflow-x: auto; }
+.note { color: #666; font-style: italic; }
+"""
+_FORCES = ("Fx", "Fy", "Fz")
+_MOMENTS = ("Mx", "My", "Mz")
+_NO_STRUCTURES = '<p class="note">no structures</p>'
+
+
+def _open(results) -> tuple[xr.Dataset, bool]:
+    """The Dataset and whether it was opened here (and so is to be closed here)."""
+    if isinstance(results, xr.Dataset):
+        return results, False
+    return xr.open_dataset(results, engine="h5netcdf"), True
+
+
+def _names(ds: xr.Dataset) -> list[str]:
+    if "structure" not in ds.sizes or not ds.sizes["structure"]:
+        return []
+    return ds.attrs["structure_names"].split(",")
+
+
+def _start(ds: xr.Dataset, k: int, start_s: float | None) -> float:
+    """Start of the steady window of structure k [s], as ilss.analysis.statistics takes it."""
+    return float(start_s) if start_s is not None else steady_start(ds, k)[0]
+
+
+def summary_rows(results, start_s: float | None = None) -> list[dict]:
+    """The statistics table rows (ilss.analysis.statistics.stats_table); [] without structures."""
+    from ilss.analysis.statistics import stats_table, structure_statistics
+
+    ds, opened = _open(results)
+    try:
+        if not _names(ds):
+            return []
+        return stats_table(structure_statistics(ds, start_s=start_s))
+    finally:
+        if opened:
+            ds.close()
+
+
+def _e(x) -> str:
+    return html.escape(str(x))
+
+
+def _num(x, scale: float = 1.0) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    x = float(x)
+    if not math.isfinite(x):
+        return "-"
+    return f"{x / scale:.4g}"
+
+
+def _png(fig) -> str:
+    """The figure as an <img> with a data: URI (PNG without the Software text chunk)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100, metadata={"Software": None})
+    data = base64.b64encode(buf.getvalue()).decode("ascii")
+    return f'<img alt="figure" src="data:image/png;base64,{data}">'
+
+
+def _figure(**kw):
+    from matplotlib.figure import Figure
+
+    return Figure(layout="constrained", **kw)
+
+
+def _table(header: list[str], rows: list[list[str]], left: int = 1) -> str:
+    """HTML table; the first `left` columns left-aligned (cells already escaped)."""
+    def cells(tag, values):
+        return "".join(f'<{tag}{" class=l" if i < left else ""}>{v}</{tag}>' for i, v in enumerate(values))
+    body = "".join(f"<tr>{cells('td', r)}</tr>" for r in rows)
+    return f"<table><tr>{cells('th', header)}</tr>{body}</table>"
+
+
+def _section(sid: str, title: str, body: str) -> str:
+    return f'<section id="{sid}"><h2>{_e(title)}</h2>\n{body}\n</section>\n'
+
+
+# --- sections -----------------------------------------------------------------------------------------------
+
+def _scenario_section(sc) -> str:
+    d, ice, w = sc.domain, sc.ice, sc.water
+    dia = ice.diameter
+    r = ice.region
+    def lim(a, side):
+        v = getattr(r, f"{a}_{side}")
+        return _num(getattr(d, f"{a}_{side}") if v is None else v)
+    region = f"x {lim('x', 'min')} to {lim('x', 'max')}, y {lim('y', 'min')} to {lim('y', 'max')} m"
+    rows = [
+        ["name", _e(sc.name)],
+        ["domain", f"x {_num(d.x_min)} to {_num(d.x_max)} m, y {_num(d.y_min)} to {_num(d.y_max)} m, "
+                   f"z {_num(d.z_min)} to {_num(d.z_max)} m; periodic x: {d.periodic_x}, y: {d.periodic_y}; "
+                   f"{len(d.walls)} wall(s)"],
+        ["ice concentration", _num(ice.concentration)],
+        ["ice thickness", f"{_num(ice.thickness_m)} m"],
+        ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
+                          f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
+        ["ice region", region],
+        ["ice drift", f"{_e([float(v) for v in ice.drift_m_s])} m/s"],
+        ["water", (f"density {_num(w.density_kg_m3)} kg/m3, depth {_num(w.depth_m)} m, current "
+                   f"{_e([float(v) for v in w.current_m_s])} m/s, wave height {_num(w.waves.height_m)} m"
+                   if w.enabled else "none (dry run)")],
+        ["duration", f"{_num(sc.time.duration_s)} s"],
+    ]
+    body = _table(["", "value"], rows, left=2)
+    if sc.structures:
+        srows = []
+        for s in sc.structures:
+            m = s.motion
+            motion = _e(m.kind) + ("" if m.kind == "fixed" else f", speed {_num(m.speed_m_s)} m/s")
+            srows.append([_e(s.name), _e(s.shape.kind), _e([float(v) for v in s.position_m]),
+                          _num(s.heading_deg), motion])
+        body += "<h3>Structures</h3>" + _table(["name", "shape", "position [m]", "heading [deg]", "motion"],
+                                               srows, left=5)
+    else:
+        body += _NO_STRUCTURES
+    body += f"<details><summary>scenario (TOML)</summary><pre>{_e(sc.to_toml())}</pre></details>"
+    return _section("scenario", "Scenario", body)
+
+
+def _histories_section(ds, names, starts) -> str:
+    if not names:
+        return _section("histories", "Load histories", _NO_STRUCTURES)
+    t = ds["time"].values
+    force = ds["structure_force"].values
+    moment = ds["structure_moment"].values
+    body = ""
+    for k, name in enumerate(names):
+        fig = _figure(figsize=(10, 6))
+        ax_f, ax_m = fig.subplots(2, 1, sharex=True)
+        for i, q in enumerate(_FORCES):
+            ax_f.plot(t, force[:, k, i] / 1e3, lw=0.8, label=q)
+        for i, q in enumerate(_MOMENTS):
+            ax_m.plot(t, moment[:, k, i] / 1e3, lw=0.8, label=q)
+        for ax in (ax_f, ax_m):
+            if starts[k] <= t[-1]:
+                ax.axvspan(starts[k], t[-1], color="0.85", zorder=0, label="steady window")
+            ax.legend(loc="upper left", fontsize=8, ncol=4)
+            ax.grid(alpha=0.3)
+        ax_f.set_ylabel("ice force [kN]")
+        ax_m.set_ylabel("ice moment [kN m]")
+        ax_m.set_xlabel("time [s]")
+        ax_f.set_title(name)
+        body += f"<h3>{_e(name)}</h3>" + _png(fig)
+    body += ('<p class="note">grey: the steady window of the statistics (from '
+             + ", ".join(f"{_e(n)}: {_num(s)} s" for n, s in zip(names, starts)) + ")</p>")
+    return _section("histories", "Load histories", body)
+
+
+def _statistics_section(rows) -> str:
+    if not rows:
+        return _section("statistics", "Load statistics", _NO_STRUCTURES)
+    out = []
+    for r in rows:
+        moment = r["quantity"] in _MOMENTS
+        unit = "kN m" if moment else "kN"
+        out.append([_e(r["structure"]), f"{_e(r['quantity'])} [{unit}]",
+                    *(_num(r[c], 1e3) for c in ("mean", "std", "max", "p95", "p99")),
+                    _num(r["peaks"]), _num(r["peak_frequency_Hz"]),
+                    f"{_num(r['start_s'])} to {_num(r['end_s'])}", _num(r["samples"])])
+    header = ["structure", "quantity", "mean", "std", "max", "p95", "p99", "peaks", "peak frequency [Hz]",
+              "window [s]", "samples"]
+    note = ('<p class="note">over the steady window; resistance = the ice load along minus the heading '
+            '(moving structure) or along the ice drift (fixed structure)</p>')
+    return _section("statistics", "Load statistics", _table(header, out, left=2) + note)
+
+
+def _resistance_series(ds, k, sc) -> tuple[np.ndarray, str]:
+    e, along = _load_direction(ds, k, sc)
+    return ds["structure_force"].values[:, k] @ e, along
+
+
+def _spectrum_section(ds, names, starts, sc) -> str:
+    from ilss.analysis.statistics import spectrum
+
+    if not names:
+        return _section("spectrum", "Load spectrum", _NO_STRUCTURES)
+    t = ds["time"].values
+    body = ""
+    for k, name in enumerate(names):
+        x, along = _resistance_series(ds, k, sc)
+        f, psd = (np.asarray(a) for a in spectrum(t, x, start_s=starts[k]))
+        ok = (f > 0) & (psd > 0)
+        if not ok.any():
+            n = int(np.count_nonzero(t >= starts[k]))
+            body += (f'<p class="note">{_e(name)}: no spectrum (steady window from {_num(starts[k])} s: '
+                     f"{n} samples, at least 8 and a varying load needed)</p>")
+            continue
+        fig = _figure(figsize=(8, 4))
+        ax = fig.subplots()
+        ax.loglog(f[ok], psd[ok] / 1e6, lw=1)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("PSD [kN$^2$/Hz]")
+        ax.set_title(f"{name}: load along {along}, from {_num(starts[k])} s")
+        ax.grid(alpha=0.3, which="both")
+        body += f"<h3>{_e(name)}</h3>" + _png(fig)
+    body += '<p class="note">Welch power spectral density over the steady window</p>'
+    return _section("spectrum", "Load spectrum", body)
+
+
+def _projection(ax, tri, value, norm, cmap):
+    """Triangles (n, 3, 2) coloured by value, the largest values drawn last (on top)."""
+    from matplotlib.collections import PolyCollection
+
+    order = np.argsort(value, kind="stable")
+    pc = PolyCollection(tri[order], array=value[order], cmap=cmap, norm=norm, edgecolors="face", linewidths=0.2)
+    ax.add_collection(pc)
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    return pc
+
+
+def _pressure_section(ds, names, starts) -> str:
+    from matplotlib.colors import Normalize
+
+    if not names:
+        return _section("pressure", "Panel pressure", _NO_STRUCTURES)
+    verts = ds["structure_vertices"].values
+    tri_v = verts[ds["structure_triangles"].values.astype(int)]  # (panel, 3, xyz)
+    owner = ds["panel_structure"].values.astype(int)
+    body = ""
+    cache: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+    for k, name in enumerate(names):
+        start = starts[k]
+        if start not in cache:
+            cache[start] = panel_pressure(ds, start)
+        mean, peak = cache[start]
+        sel = owner == k
+        tv = tri_v[sel]
+        fig = _figure(figsize=(11, 6))
+        axes = fig.subplots(2, 2)
+        for row, (label, p) in enumerate((("mean", mean[sel]), ("peak", peak[sel]))):
+            kpa = p / 1e3
+            norm = Normalize(0.0, float(kpa.max()) if kpa.size and kpa.max() > 0 else 1.0)
+            pc = _projection(axes[row, 0], tv[:, :, [0, 2]], kpa, norm, "viridis")
+            _projection(axes[row, 1], tv[:, :, [0, 1]], kpa, norm, "viridis")
+            axes[row, 0].set_title(f"{label} pressure, side view (x-z)", fontsize=9)
+            axes[row, 1].set_title(f"{label} pressure, plan view (x-y)", fontsize=9)
+            fig.colorbar(pc, ax=axes[row, :], label=f"{label} pressure [kPa]", shrink=0.9)
+        for ax in axes.flat:
+            ax.tick_params(labelsize=8)
+        axes[1, 0].set_xlabel("x [m]")
+        axes[1, 1].set_xlabel("x [m]")
+        axes[0, 0].set_ylabel("z [m]")
+        axes[1, 0].set_ylabel("z [m]")
+        fig.suptitle(f"{name}: panel pressure from {_num(start)} s (mesh at t = 0)")
+        body += f"<h3>{_e(name)}</h3>" + _png(fig)
+    body += ('<p class="note">pressure p = F_n / A of each panel, averaged over loads.pressure_window_s; '
+             "mean and peak over the steady window; projections of all panels (both sides overlaid), the "
+             "highest pressures drawn on top</p>")
+    return _section("pressure", "Panel pressure", body)
+
+
+def _field_section(ds, names, sc) -> str:
+    from matplotlib.collections import EllipseCollection, PolyCollection
+
+    nf = ds.sizes.get("frame", 0)
+    if nf == 0:
+        return _section("field", "Ice field", '<p class="note">no frames</p>')
+    frames = sorted({0, nf // 2, nf - 1})
+    d = sc.domain
+    wide = (d.x_max - d.x_min) > 2 * (d.y_max - d.y_min)
+    fig = _figure(figsize=(10, 3.2 * len(frames)) if wide else (12, 4.5))
+    axes = np.atleast_1d(fig.subplots(len(frames), 1) if wide else fig.subplots(1, len(frames)))
+    diameter = ds["diameter"].values
+    ftime = ds["frame_time"].values
+    if names:
+        verts = ds["structure_vertices"].values
+        vs = ds["vertex_structure"].values.astype(int)
+        tri = ds["structure_triangles"].values.astype(int)
+        spos = ds["structure_position"].values
+    for ax, j in zip(axes, frames):
+        xy = ds["position"].values[j][:, :2]
+        ax.add_collection(EllipseCollection(diameter, diameter, np.zeros_like(diameter), units="xy", offsets=xy,
+                                            offset_transform=ax.transData, facecolors="#bcd8ee",
+                                            edgecolors="#357", linewidths=0.4))
+        if names:
+            v = verts + (spos[j] - spos[0])[vs]
+            ax.add_collection(PolyCollection(v[tri][:, :, :2], facecolors="0.35", edgecolors="none"))
+        ax.set_xlim(d.x_min, d.x_max)
+        ax.set_ylim(d.y_min, d.y_max)
+        ax.set_aspect("equal")
+        ax.set_title(f"t = {_num(ftime[j])} s", fontsize=9)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+    body = _png(fig) + (f'<p class="note">top view of frames {", ".join(str(j + 1) for j in frames)} of {nf}: '
+                        "floes as circles of their outer diameter, structures in grey</p>")
+    return _section("field", "Ice field", body)
+
+
+def _formulas_section(ds, sc) -> str:
+    if importlib.util.find_spec("ilss.empirical") is None:
+        return _section("formulas", "Design formulas",
+                        '<p class="note">design formulas: not available in this version</p>')
+    import ilss.empirical as empirical
+
+    estimates = getattr(empirical, "report_estimates", None)
+    if estimates is None:
+        return _section("formulas", "Design formulas",
+                        '<p class="note">design formulas: ilss.empirical has no report_estimates()</p>')
+    rows = [[_e(r.get("structure", "")), _e(r.get("method", "")), _num(r.get("value_N"), 1e3),
+             _num(r.get("dem_N"), 1e3)] for r in estimates(ds, sc)]
+    return _section("formulas", "Design formulas",
+                    _table(["structure", "method", "estimate [kN]", "DEM [kN]"], rows, left=2))
+
+
+def _run_section(ds) -> str:
+    t = ds["time"].values
+    rows = [
+        ["status", _e(ds.attrs.get("status", "unknown"))],
+        ["time step", f"{_num(ds.attrs.get('time_step_s'))} s"],
+        ["floes", str(ds.sizes.get("floe", 0))],
+        ["floes removed at structures", _num(ds.attrs.get("floes_removed_at_structures"))],
+        ["simulated time", f"{_num(t[-1]) if len(t) else '-'} s"],
+        ["samples / frames", f"{ds.sizes.get('sample', 0)} / {ds.sizes.get('frame', 0)}"],
+        ["written by", _e(ds.attrs.get("source", "unknown"))],
+        ["report by", f"ilss-dem {_e(__version__)}"],
+    ]
+    return _section("run", "Run", _table(["", "value"], rows, left=2))
+
+
+def build_report(results, out_html, start_s: float | None = None) -> Path:
+    """Write the HTML report of a results file (or an open Dataset); start_s overrides the steady window start."""
+    from ilss.analysis.statistics import stats_table, structure_statistics
+
+    ds, opened = _open(results)
+    try:
+        sc = parse_scenario(ds.attrs["scenario"], "results scenario")
+        names = _names(ds)
+        rows = stats_table(structure_statistics(ds, start_s=start_s)) if names else []
+        starts = [_start(ds, k, start_s) for k in range(len(names))]
+        parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows),
+                 _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
+                 _field_section(ds, names, sc), _formulas_section(ds, sc), _run_section(ds)]
+    finally:
+        if opened:
+            ds.close()
+    title = f"ILSS-DEM load report: {sc.name}"
+    page = (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{_e(title)}</title>'
+            f"<style>{_CSS}</style></head><body>\n<h1>{_e(title)}</h1>\n" + "".join(parts) + "</body></html>\n")
+    out = Path(out_html)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(page, encoding="utf-8")
+    return out
