@@ -193,6 +193,15 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("params", help="the original program's parameter file")
     k.add_argument("hull", nargs="?", default=None, help="hull file (ILSS format, STL, OBJ, PLY)")
     k.add_argument("-o", "--output", default=None, help="scenario file to write (default: print it)")
+    rp = sub.add_parser("report", help="HTML load report of a results file, and a statistics table")
+    rp.add_argument("results", help="results file (results.nc)")
+    rp.add_argument("-o", "--output", default=None, help="HTML file (default: report.html beside the results)")
+    rp.add_argument("--start", type=float, default=None, help="start of the steady window [s] (default: automatic)")
+    sw = sub.add_parser("sweep", help="run a parameter sweep (every case on Dask) and collect the load statistics")
+    sw.add_argument("sweep", help="sweep TOML file: a base scenario and lists of parameter values")
+    sw.add_argument("-o", "--output", default="sweep-out", help="output folder (default: sweep-out)")
+    sw.add_argument("--scheduler", default=None, help="address of a running Dask scheduler (default: a local cluster)")
+    sw.add_argument("--workers", type=int, default=None, help="local cluster workers (default: one per core)")
     s = sub.add_parser("scenario-doc", help="print the scenario reference (Markdown)")
     s.add_argument("-o", "--output", default=None, help="write to this file")
     return p
@@ -215,6 +224,16 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args.scenario)
         if args.command == "verify":
             return _verify(args.only)
+        if args.command == "report":
+            return _report(Path(args.results), args.output, args.start)
+        if args.command == "sweep":
+            from .sweep import load_sweep, plot_sweep, run_sweep
+
+            out = Path(args.output)
+            ds = run_sweep(load_sweep(args.sweep), out, scheduler=args.scheduler, workers=args.workers)
+            plots = plot_sweep(ds, out)
+            print(f"wrote {out / 'sweep.nc'} and {', '.join(str(p) for p in plots)}")
+            return 0
         if args.command == "export":
             return _export(Path(args.results), args.threeda, args.vtk)
         if args.command == "convert":
@@ -254,6 +273,29 @@ def _bad_input() -> tuple[type[Exception], ...]:
     from .mesh import MeshError
 
     return ScenarioError, ParamsError, ThreeDAError, MeshError, FileNotFoundError
+
+
+def _report(results: Path, output: str | None, start: float | None) -> int:
+    """ilss report: the HTML report and the statistics table on the terminal."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from .report import build_report, summary_rows
+
+    if not results.exists():
+        raise FileNotFoundError(f"{results}: no such results file")
+    html = build_report(results, Path(output) if output else results.with_name("report.html"), start)
+    rows = summary_rows(results, start)
+    if rows:
+        table = Table(title="Loads over the steady window")
+        cols = [c for c in rows[0] if c not in ("start_s", "end_s", "samples")]
+        for col in cols:
+            table.add_column(col)
+        for row in rows:
+            table.add_row(*(f"{row[c]:.4g}" if isinstance(row[c], float) else str(row[c]) for c in cols))
+        Console(width=None if sys.stdout.isatty() else 160).print(table)
+    print(f"wrote {html}")
+    return 0
 
 
 def _export(results: Path, threeda: str | None, vtk_dir: str | None) -> int:

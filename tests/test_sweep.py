@@ -1,0 +1,220 @@
+"""Parameter sweeps on Dask: cases, a local cluster, a worker killed mid-case, reruns, failures, errors."""
+
+import importlib.util
+import math
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+import tomli_w
+import xarray as xr
+from test_loads import small_ship
+
+from ilss.hullforms import icebreaker_hull
+from ilss.loads import ice_resistance
+from ilss.mesh import write_ilss_hull
+from ilss.scenario import ScenarioError, parse_scenario
+from ilss.sweep import WORKER_ENV, case_dir, cases, load_sweep, plot_sweep, run_case, run_sweep
+
+
+def tiny_ship(**kw) -> dict:
+    """small_ship for 2 s with the ice from x = 2 m (the bow in it from the start), steady from 0.5 s."""
+    data = small_ship(duration=2.0, **kw)
+    data["ice"]["region"]["x_min"] = 2.0
+    data["loads"]["steady_start_s"] = 0.5
+    return data
+
+
+def write_sweep(folder, parameters, base=None, run=None, name="sweep.toml"):
+    data = {"base": tiny_ship() if base is None else base, "parameters": parameters}
+    if run:
+        data["run"] = run
+    path = folder / name
+    path.write_text(tomli_w.dumps(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, env=dict(WORKER_ENV),
+                      dashboard_address=":0") as c:
+        yield c
+
+
+def test_cases_are_the_product_and_set_the_scenario_keys(tmp_path):
+    path = write_sweep(tmp_path, {"speed_m_s": [0.5, 1.0], "seed": [1, 2, 3],
+                                  "contact.friction_ice_structure": [0.05]}, run={"duration_s": 2.5})
+    sweep = load_sweep(path)
+    cs = cases(sweep)
+    assert len(cs) == 6
+    assert cs[0]["name"] == "speed_m_s=0.5,seed=1,contact.friction_ice_structure=0.05"
+    assert cs[-1]["values"] == {"speed_m_s": 1.0, "seed": 3, "contact.friction_ice_structure": 0.05}
+    sc = cs[-1]["scenario"]
+    assert sc["structures"][0]["motion"]["speed_m_s"] == 1.0 and sc["seed"] == 3
+    assert sc["contact"]["friction_ice_structure"] == 0.05 and sc["time"]["duration_s"] == 2.5
+    assert sweep.base["structures"][0]["motion"]["speed_m_s"] == 1.0  # the base is left as it was
+    assert len({case_dir(c["name"]) for c in cs}) == 6
+    assert case_dir("path=a/b") != case_dir("path=a_b") and "/" not in case_dir("path=a/b")
+    # a base file relative to the sweep file; its folder is where its mesh files are looked up
+    (tmp_path / "in").mkdir()
+    (tmp_path / "in" / "ship.toml").write_text(tomli_w.dumps(tiny_ship()))
+    (tmp_path / "s2.toml").write_text('base = "in/ship.toml"\n[parameters]\nthickness_m = [0.3, 0.4]\n')
+    sweep = load_sweep(tmp_path / "s2.toml")
+    assert sweep.base_dir == (tmp_path / "in").resolve()
+    assert [c["scenario"]["ice"]["thickness_m"] for c in cases(sweep)] == [0.3, 0.4]
+    assert cases(sweep)[0]["base_dir"] == str((tmp_path / "in").resolve())
+
+
+def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
+    path = write_sweep(tmp_path, {"speed_m_s": [0.5, 1.0], "concentration": [0.3, 0.5]})
+    sweep = load_sweep(path)
+    out = tmp_path / "out"
+    t0 = time.perf_counter()
+    ds = run_sweep(sweep, out, workers=2, progress=False)
+    print(f"2 x 2 sweep on 2 workers: {time.perf_counter() - t0:.1f} s")
+    assert ds["resistance_mean"].shape == (2, 2) and ds["resistance_mean"].dims == ("speed_m_s", "concentration")
+    assert (ds["status"].values == "complete").all()
+    assert np.isfinite(ds["resistance_mean"].values).all() and (ds["resistance_mean"].values > 0).all()
+    assert np.isfinite(ds["resistance_std"].values).all()
+    assert (ds["resistance_peak"].values >= ds["resistance_mean"].values).all()
+    if importlib.util.find_spec("ilss.analysis.statistics"):  # the optional extras of the statistics module
+        assert (ds["resistance_p99"].values >= ds["resistance_p95"].values).all()
+    # each entry is that case's own results file, run with that case's values
+    case = next(c for c in cases(sweep) if c["values"] == {"speed_m_s": 1.0, "concentration": 0.3})
+    results = out / case_dir(case["name"]) / "results.nc"
+    with xr.open_dataset(results, engine="h5netcdf") as r:
+        sc = parse_scenario(r.attrs["scenario"])
+        expected = ice_resistance(r)[0].mean_N
+    assert sc.structures[0].motion.speed_m_s == 1.0 and sc.ice.concentration == 0.3
+    assert ds["resistance_mean"].sel(speed_m_s=1.0, concentration=0.3).item() == pytest.approx(expected, rel=1e-12)
+    with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as saved:
+        assert np.allclose(saved["resistance_mean"].values, ds["resistance_mean"].values)
+        assert list(saved["status"].values.ravel()) == ["complete"] * 4
+    files = plot_sweep(ds, tmp_path / "plots")
+    assert [f.name for f in files] == ["resistance_vs_speed_m_s.png"] and files[0].stat().st_size > 1000
+    # a second run finds every case complete and runs none
+    mtimes = {p: p.stat().st_mtime_ns for p in out.glob("*/results.nc")}
+    assert len(mtimes) == 4
+    again = run_sweep(load_sweep(path), out, workers=2, progress=True)
+    assert (again["status"].values == "skipped").all()
+    assert {p: p.stat().st_mtime_ns for p in out.glob("*/results.nc")} == mtimes
+    assert np.array_equal(again["resistance_mean"].values, ds["resistance_mean"].values)
+    # run_case alone skips too
+    assert run_case(case, str(out))["status"] == "skipped"
+    # a changed sweep (another duration) is not mistaken for the finished one
+    changed = load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]}, run={"duration_s": 1.0}, name="b.toml"))
+    assert run_case(cases(changed)[0], str(tmp_path / "other"))["status"] == "complete"
+
+
+def test_sweep_survives_a_worker_killed_in_the_middle(tmp_path, cluster):
+    from distributed import Client
+
+    path = write_sweep(tmp_path, {"speed_m_s": [0.5, 1.0], "seed": [1, 2]})
+    out = tmp_path / "out"
+    killed = []
+    stop = threading.Event()
+    spy = Client(cluster.scheduler_address)
+
+    def kill_a_busy_worker():
+        """After the first case is done, SIGKILL a worker that is running a case."""
+        while not stop.is_set():
+            if any(out.glob("*/case.json")):
+                busy = [w for w, keys in spy.processing().items() if keys]
+                if busy:
+                    pid = spy.run(os.getpid, workers=[busy[0]])[busy[0]]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(pid)
+                    return
+            time.sleep(0.02)
+
+    thread = threading.Thread(target=kill_a_busy_worker, daemon=True)
+    thread.start()
+    try:
+        t0 = time.perf_counter()
+        ds = run_sweep(load_sweep(path), out, scheduler=cluster.scheduler_address, progress=False)
+        print(f"2 x 2 sweep, one worker killed: {time.perf_counter() - t0:.1f} s")
+    finally:
+        stop.set()
+        thread.join(5)
+        spy.close()
+    assert killed, "no worker was killed: the test did not test anything"
+    assert ds["resistance_mean"].dims == ("speed_m_s", "seed") and ds["resistance_mean"].shape == (2, 2)
+    assert (ds["status"].values == "complete").all()
+    assert np.isfinite(ds["resistance_mean"].values).all()
+    assert len(list(out.glob("*/results.nc"))) == 4
+    # seeds: the error bars of the plot are the spread of the seeds' means
+    assert ds["resistance_mean"].std("seed").min() > 0
+    assert [f.name for f in plot_sweep(ds, tmp_path)] == ["resistance_vs_speed_m_s.png"]
+
+
+def test_a_failed_case_is_reported_the_others_complete_and_a_rerun_retries_it(tmp_path, cluster, capsys):
+    write_ilss_hull(icebreaker_hull(length_m=20.0, beam_m=4.0, draught_m=1.5, depth_m=3.0), tmp_path / "hull.txt")
+    base = tiny_ship()
+    base["structures"][0]["shape"] = {"kind": "file", "path": "hull.txt"}
+    path = write_sweep(tmp_path, {"structures.0.shape.path": ["hull.txt", "late.txt"]}, base=base)
+    out = tmp_path / "out"
+    ds = run_sweep(load_sweep(path), out, scheduler=cluster.scheduler_address, progress=False)
+    status = ds["status"].to_series().to_dict()
+    assert status == {"hull.txt": "complete", "late.txt": "failed"}
+    assert "late.txt" in ds["error"].sel({"structures.0.shape.path": "late.txt"}).item()
+    assert math.isnan(ds["resistance_mean"].sel({"structures.0.shape.path": "late.txt"}).item())
+    assert np.isfinite(ds["resistance_mean"].sel({"structures.0.shape.path": "hull.txt"}).item())
+    assert "failed" in capsys.readouterr().err
+    with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as saved:
+        assert saved["status"].sel({"structures.0.shape.path": "late.txt"}).item() == "failed"
+    # the missing mesh turns up: the rerun runs the failed case only
+    write_ilss_hull(icebreaker_hull(length_m=20.0, beam_m=4.0, draught_m=1.5, depth_m=3.0), tmp_path / "late.txt")
+    again = run_sweep(load_sweep(path), out, scheduler=cluster.scheduler_address, progress=False)
+    assert again["status"].to_series().to_dict() == {"hull.txt": "skipped", "late.txt": "complete"}
+    assert np.isfinite(again["resistance_mean"].values).all()
+
+
+@pytest.mark.parametrize("parameters, words", [
+    ({"concentration": [0.5, 1.5]}, ["parameters.concentration", "1.5", "ice.concentration", "line {line}"]),
+    ({"ice.concentratio": [0.5]}, ["parameters.ice.concentratio", "unknown key", "concentration"]),
+    ({"speed": [1.0]}, ["parameters.speed", "unknown key"]),
+    ({"thickness_m": 0.3}, ["parameters.thickness_m", "non-empty list"]),
+    ({"seed": []}, ["parameters.seed", "non-empty list"]),
+    ({"seed": [1, 1]}, ["parameters.seed", "repeated"]),
+    ({"structures.3.friction": [0.1]}, ["parameters.structures.3.friction", "no entry 3"]),
+    ({"ice.concentration.x": [0.1]}, ["parameters.ice.concentration.x", "not a table"]),
+    ({"time.dt_s": ["fast"]}, ["parameters.time.dt_s", "fast"]),
+])
+def test_load_sweep_errors_name_the_file_and_the_key(tmp_path, parameters, words):
+    path = write_sweep(tmp_path, parameters)
+    with pytest.raises(ScenarioError) as err:
+        load_sweep(path)
+    message = str(err.value)
+    assert str(path) in message
+    lines = path.read_text().splitlines()
+    line = 2 + lines.index("[parameters]")  # the first parameter's line
+    for word in (w.format(line=line) for w in words):
+        assert word in message, message
+
+
+def test_load_sweep_errors_in_the_base_and_run_tables(tmp_path):
+    path = tmp_path / "s.toml"
+    (tmp_path / "ship.toml").write_text(tomli_w.dumps(tiny_ship()))
+    for text, words in [
+        ('base = "missing.toml"\n', ["key 'base'", "missing.toml"]),
+        ('base = "builtin:nothing"\n', ["key 'base'", "nothing"]),
+        ('parameters = {seed = [1]}\n', ["'base' is missing"]),
+        ('base = "builtin:default"\nrepeats = 3\n', ["unknown key 'repeats'"]),
+        ('base = "builtin:default"\n[run]\nduration_s = -1\n', ["run.duration_s", "-1"]),
+        ('base = "builtin:default"\n[run]\nthreads = 2\n', ["run.threads", "unknown key"]),
+        ('base = "builtin:default"\n[parameters]\nice.concentration = [0.5]\n', ["parameters.ice", "quotes"]),
+        ('base = "builtin:cone"\n[parameters]\nspeed_m_s = [1.0]\n', ["parameters.speed_m_s", "motion.kind"]),
+        ('base = "ship.toml"\n[parameters]\n"ice.diameter.mean_m" = [-0.5]\n', ["line 3", "diameter.mean_m"]),
+        ('base = [1', ["not valid TOML"]),
+    ]:
+        path.write_text(text)
+        with pytest.raises(ScenarioError) as err:
+            load_sweep(path)
+        assert str(path) in str(err.value)
+        for word in words:
+            assert word in str(err.value), (text, str(err.value))
