@@ -100,3 +100,24 @@ def test_convert_a_parameter_file_with_a_hull(tmp_path, capsys):
     assert main(["convert", str(tmp_path / "BAD")]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert "line 1" in err and "reflection coefficient" in err
+
+
+def test_report_command_writes_html_and_prints_the_table(tmp_path, capsys):
+    from pathlib import Path
+
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    assert main(["run", str(examples / "barge_in_broken_ice.toml"), "-o", str(tmp_path), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["report", str(tmp_path / "results.nc")]) == 0
+    out = capsys.readouterr().out
+    assert "Loads over the steady window" in out and "resistance" in out
+    assert '<section id="statistics"' in (tmp_path / "report.html").read_text()
+    assert main(["report", str(tmp_path / "nothing.nc")]) == EXIT_BAD_INPUT
+
+
+def test_sweep_command_refuses_a_bad_sweep_file(tmp_path, capsys):
+    bad = tmp_path / "sweep.toml"
+    bad.write_text('base = "builtin:default"\n[parameters]\nconcentraton = [0.5]\n')
+    assert main(["sweep", str(bad), "-o", str(tmp_path / "out")]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "sweep.toml" in err and "concentraton" in err

@@ -36,3 +36,13 @@ def test_hull_file_example_gives_an_ice_resistance(tmp_path, capsys):
     fx = ds.structure_force.sel(xyz=0).values[:, 0]
     assert fx.min() < 0  # the ice pushes back on the barge
     assert (tmp_path / "loads_barge.csv").read_text().startswith("time_s,Fx_N,")
+
+
+def test_sweep_and_report_example_runs(tmp_path):
+    res = subprocess.run([sys.executable, str(EXAMPLES / "sweep_and_report.py"), str(tmp_path)],
+                         capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "4 cases" in res.stdout and "resistance" in res.stdout
+    ds = xr.open_dataset(tmp_path / "sweep.nc")
+    assert ds["resistance_mean"].shape == (2, 2)
+    assert (tmp_path / "report.html").read_text().count("<section") >= 8
