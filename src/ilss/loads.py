@@ -33,7 +33,8 @@ class Resistance:
     along: str  # the direction of the statistics: "-heading" (resistance) or "drift"
 
 
-def _open(results) -> xr.Dataset:
+def open_results(results) -> xr.Dataset:
+    """A results file path (opened with h5netcdf) or an already open Dataset."""
     return results if isinstance(results, xr.Dataset) else xr.open_dataset(results, engine="h5netcdf")
 
 
@@ -74,7 +75,7 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
 
 def ice_resistance(results) -> list[Resistance]:
     """Ice resistance statistics of every structure in a results file (or an open Dataset)."""
-    ds = _open(results)
+    ds = open_results(results)
     if "structure" not in ds.sizes:
         return []
     names = ds.attrs["structure_names"].split(",")
@@ -84,7 +85,7 @@ def ice_resistance(results) -> list[Resistance]:
     for k, name in enumerate(names):
         start, how = steady_start(ds, k)
         sel = time >= start
-        e, along = _load_direction(ds, k, sc)
+        e, along = load_direction(ds, k, sc)
         resist = ds["structure_force"].values[sel, k] @ e
         peaks = ds["structure_force_peak"].values[sel, k] @ e
         if not sel.any():
@@ -95,7 +96,7 @@ def ice_resistance(results) -> list[Resistance]:
     return out
 
 
-def _load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
+def load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
     """Unit vector of the reported load: minus the heading for a moving body, the ice drift for a fixed one."""
     heading = _direction(float(ds["structure_heading"].values[k]))
     origin = ds["structure_origin"].values[:, k]
@@ -113,7 +114,7 @@ def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None)
 
     window_s defaults to the scenario's loads.pressure_window_s (rounded to whole samples).
     """
-    ds = _open(results)
+    ds = open_results(results)
     time = ds["time"].values
     if window_s is None:
         window_s = parse_scenario(ds.attrs["scenario"], "results scenario").loads.pressure_window_s

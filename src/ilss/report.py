@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .loads import _load_direction, panel_pressure, steady_start
+from .loads import load_direction, panel_pressure, steady_start
 from .scenario import parse_scenario
 
 _CSS = """
@@ -201,7 +201,7 @@ def _statistics_section(rows) -> str:
 
 
 def _resistance_series(ds, k, sc) -> tuple[np.ndarray, str]:
-    e, along = _load_direction(ds, k, sc)
+    e, along = load_direction(ds, k, sc)
     return ds["structure_force"].values[:, k] @ e, along
 
 

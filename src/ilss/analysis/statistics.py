@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 from scipy.signal import find_peaks, welch
 
-from ilss.loads import _load_direction, _open, steady_start
+from ilss.loads import load_direction, open_results, steady_start
 from ilss.scenario import parse_scenario
 
 MIN_SPECTRUM_SAMPLES = 8
@@ -103,11 +103,11 @@ QUANTITIES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz", "resistance")
 def structure_statistics(results, start_s=None) -> dict[str, dict[str, SignalStats]]:
     """Per structure name: statistics of Fx, Fy, Fz [N], Mx, My, Mz [N m] and resistance [N].
 
-    resistance = F . e with e from loads._load_direction, as in loads.ice_resistance: -heading for a
+    resistance = F . e with e from loads.load_direction, as in loads.ice_resistance: -heading for a
     moving body (R = -F . e_heading), the ice drift for a fixed one. Window: t >= start_s if given,
     else loads.steady_start of each structure, to the end of the run.
     """
-    ds = _open(results)
+    ds = open_results(results)
     if "structure" not in ds.sizes:
         return {}
     names = ds.attrs["structure_names"].split(",")
@@ -118,7 +118,7 @@ def structure_statistics(results, start_s=None) -> dict[str, dict[str, SignalSta
     out = {}
     for k, name in enumerate(names):
         start = float(start_s) if start_s is not None else steady_start(ds, k)[0]
-        e, _ = _load_direction(ds, k, sc)
+        e, _ = load_direction(ds, k, sc)
         signals = [force[:, k, i] for i in range(3)] + [moment[:, k, i] for i in range(3)] + [force[:, k] @ e]
         out[name] = {q: signal_stats(t, s, start_s=start) for q, s in zip(QUANTITIES, signals)}
     return out
