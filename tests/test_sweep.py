@@ -144,7 +144,8 @@ def test_sweep_survives_a_worker_killed_in_the_middle(tmp_path, cluster):
         spy.close()
     assert killed, "no worker was killed: the test did not test anything"
     assert ds["resistance_mean"].dims == ("speed_m_s", "seed") and ds["resistance_mean"].shape == (2, 2)
-    assert (ds["status"].values == "complete").all()
+    # a case whose worker died after writing its results is found complete ("skipped") when it is rerun
+    assert np.isin(ds["status"].values, ["complete", "skipped"]).all()
     assert np.isfinite(ds["resistance_mean"].values).all()
     assert len(list(out.glob("*/results.nc"))) == 4
     # seeds: the error bars of the plot are the spread of the seeds' means
