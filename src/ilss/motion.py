@@ -12,9 +12,9 @@ F_ice = the ice load along the heading (negative when it resists) [N], m_a = fra
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
-import numpy as np
 
 from .scenario import Motion, Scenario
 
@@ -22,7 +22,13 @@ from .scenario import Motion, Scenario
 def speed_at(motion: Motion, t: float) -> float:
     """Prescribed speed at time t [m/s]: constant, or linear in the table (held beyond its ends)."""
     if motion.kind == "series":
-        return float(np.interp(t, motion.times_s, motion.speeds_m_s))
+        ts, vs = motion.times_s, motion.speeds_m_s
+        k = bisect.bisect_right(ts, t)
+        if k == 0:
+            return vs[0]
+        if k == len(ts):
+            return vs[-1]
+        return vs[k - 1] + (vs[k] - vs[k - 1]) * (t - ts[k - 1]) / (ts[k] - ts[k - 1])
     if motion.kind == "constant":
         return motion.speed_m_s
     return 0.0

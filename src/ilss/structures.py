@@ -8,6 +8,7 @@ every body into the flat arrays the contact kernel reads (kernels.structure).
 
 from __future__ import annotations
 
+import bisect
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -174,7 +175,7 @@ class MeshSet:
         self.tri_n = np.ascontiguousarray(np.concatenate([p.normals for p in placed]) if bodies else
                                           np.zeros((0, 3)))
         self.area = np.concatenate([p.areas for p in placed]) if bodies else np.zeros(0)
-        nbr = [np.where(p.edge_neighbours() >= 0, p.edge_neighbours() + nt[k], -1) for k, p in enumerate(placed)]
+        nbr = [np.where(e >= 0, e + nt[k], -1) for k, e in enumerate(p.edge_neighbours() for p in placed)]
         self.tri_nbr = np.ascontiguousarray(np.concatenate(nbr) if bodies else np.zeros((0, 3), np.int64))
         self.tri_body = np.repeat(np.arange(self.n), np.diff(nt)).astype(np.int64)
         corners = self.tri0.reshape(-1, 3, 3)
@@ -288,12 +289,14 @@ class StructureSet(MeshSet):
 
 
 def _table_distance(motion: Motion, t0: float, t1: float) -> float:
-    """Distance travelled on the piecewise-linear speed table over [t0, t1] (trapezoids) [m]."""
-    ts = np.asarray(motion.times_s, float)
-    inner = ts[(ts > t0) & (ts < t1)]
-    pts = np.concatenate([[t0], inner, [t1]])
-    speeds = np.array([speed_at(motion, t) for t in pts])
-    return float(np.sum(0.5 * (speeds[1:] + speeds[:-1]) * np.diff(pts)))
+    """Distance travelled on the piecewise-linear speed table over [t0, t1] (trapezoids) [m].
+
+    Called every step for a speed table: plain floats, the table's knots inside the step found by bisection.
+    """
+    ts = motion.times_s
+    pts = [t0, *ts[bisect.bisect_right(ts, t0):bisect.bisect_left(ts, t1)], t1]
+    v = [speed_at(motion, t) for t in pts]
+    return sum(0.5 * (v[k] + v[k + 1]) * (pts[k + 1] - pts[k]) for k in range(len(pts) - 1))
 
 
 def clear_of_structures(floes: FloeSet, bodies: list[Body], clearance: float = 0.0) -> tuple[FloeSet, int]:

@@ -285,28 +285,19 @@ def run_case(case: dict, outdir) -> dict:
 
 
 def summarize(path) -> dict[str, dict[str, float]]:
-    """Ice resistance of every structure in a results file: {structure: {mean, std, peak[, p95, p99, ...]}} [N].
-
-    mean, std, peak from ilss.loads.ice_resistance; p95, p99 and peak_frequency_Hz from
-    ilss.analysis.statistics where that module is installed.
-    """
+    """Ice resistance of every structure in a results file: {structure: {mean, std, peak, p95, p99,
+    peak_frequency_Hz}} [N, Hz]: mean, std, peak from loads.ice_resistance, the rest from
+    analysis.statistics (over the same steady window)."""
+    from .analysis.statistics import structure_statistics
     from .loads import ice_resistance
 
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        out = {r.structure: {"mean": r.mean_N, "std": r.std_N, "peak": r.peak_N} for r in ice_resistance(ds)}
-        try:
-            from .analysis.statistics import structure_statistics
-        except ImportError:
-            return out
-        try:
-            stats = structure_statistics(ds)
-        except Exception:  # optional extras: the resistance above stands without them
-            return out
-    for name, entry in out.items():
-        s = stats.get(name, {}).get("resistance")
-        for key in ("p95", "p99", "peak_frequency_Hz"):
-            if s is not None and getattr(s, key, None) is not None:
-                entry[key] = float(getattr(s, key))
+        stats = structure_statistics(ds)
+        out = {}
+        for r in ice_resistance(ds):
+            s = stats[r.structure]["resistance"]
+            out[r.structure] = {"mean": r.mean_N, "std": r.std_N, "peak": r.peak_N, "p95": s.p95, "p99": s.p99,
+                                "peak_frequency_Hz": s.peak_frequency_Hz}
     return out
 
 
