@@ -109,7 +109,9 @@ def test_resume_refuses_another_scenario_or_a_missing_checkpoint(reference, tmp_
 
 def test_results_file_can_be_read_while_the_run_writes_it(reference):
     out = reference / "live"
-    proc = _ilss(str(reference / "s.toml"), "-o", str(out), wait=False)
+    # ten times as long as the others, so that it is still running when read; stopped once read
+    (reference / "long.toml").write_text(tomli_w.dumps(dict(SCENARIO, time={**SCENARIO["time"], "duration_s": 40.0})))
+    proc = _ilss(str(reference / "long.toml"), "-o", str(out), wait=False)
     try:
         time.sleep(0.5)
         t0 = time.monotonic()
@@ -124,5 +126,6 @@ def test_results_file_can_be_read_while_the_run_writes_it(reference):
         assert ds.attrs["status"] == "running" and ds.sizes["floe"] > 10
         ds.close()
     finally:
+        proc.send_signal(signal.SIGINT)
         proc.wait(timeout=300)
-    assert proc.returncode == 0
+    assert proc.returncode == 130

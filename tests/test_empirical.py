@@ -17,6 +17,8 @@ from ilss.cli import EXIT_BAD_INPUT, main
 from ilss.empirical import (
     afanasev_indentation,
     croasdale_load,
+    elastic_plate_cone_load,
+    floating_plate_edge_load,
     hull_parameters,
     iso19906_crushing,
     korzhavin_load,
@@ -313,6 +315,26 @@ def test_ralston_trends_and_bad_input():
         ralston(flexural_strength_Pa=-1.0)
 
 
+def test_elastic_plate_bracket_of_a_cone_is_xi_times_the_plates_loads():
+    kw = dict(thickness_m=0.3, flexural_strength_Pa=0.5e6, youngs_modulus_Pa=5e8, poisson_ratio=0.3)
+    cone = dict(kw, diameter_m=4.0, slope_deg=60.0)
+    r = elastic_plate_cone_load(**cone, friction=0.1)
+    plate = floating_plate_edge_load(**kw, width_m=4.0)
+    xi = 2.21585  # hand: (sin 60 + 0.1 cos 60) / (cos 60 - 0.1 sin 60) = 0.916025 / 0.413397
+    assert r.details["xi [-]"] == pytest.approx(xi, rel=HAND)
+    assert r.value_N == pytest.approx(r.details["xi [-]"] * plate.first_crack_N, rel=1e-12)
+    assert r.vertical_N == pytest.approx(plate.first_crack_N, rel=1e-12)
+    assert r.components["first crack (radial)"] == r.value_N
+    assert r.components["crack along the edge"] == pytest.approx(r.details["xi [-]"] * plate.circumferential_N,
+                                                                 rel=1e-12)
+    # Croasdale's beam width D + pi^2 L_c/4 reproduces the crack along the edge (docs/formulas.md 3.3: 0.97)
+    hb = croasdale_load(**cone, friction=0.1).components["breaking"]
+    assert hb / r.components["crack along the edge"] == pytest.approx(0.97, abs=0.01)
+    assert r.value_N / hb == pytest.approx(0.41, abs=0.01)
+    with pytest.raises(ValueError, match="friction = 0.7 .* friction < 1/tan\\(slope\\) = 0.577"):
+        elastic_plate_cone_load(**cone, friction=0.7)
+
+
 # --- hull measurement -------------------------------------------------------------------------------------------
 def test_hull_parameters_of_the_generated_icebreaker():
     # defaults: L = 167, B = 22.6, T = 9, depth 13.5 (F = 4.5), phi = 25, alpha = 30, flare = 25
@@ -425,13 +447,17 @@ def test_fixed_structures_use_the_ice_speed_and_their_shapes():
         diameter_m=4.0, slope_deg=60.0, thickness_m=0.3, flexural_strength_Pa=0.5e6, youngs_modulus_Pa=2e9,
         friction=0.1, rubble_height_m=1.0, rubble_angle_deg=45.0, ice_ice_friction=0.2,
         ice_density_kg_m3=920.0).value_N, rel=1e-12)
+    assert _by_method(down)["Elastic plate, edge line load over D (Kerr & Kwak 1993)"].value_N == pytest.approx(
+        elastic_plate_cone_load(diameter_m=4.0, slope_deg=60.0, thickness_m=0.3, flexural_strength_Pa=0.5e6,
+                                youngs_modulus_Pa=2e9, friction=0.1).value_N, rel=1e-12)
     assert not plate.estimates and "no design formula" in plate.note
 
 
 def test_a_formula_that_cannot_run_is_reported_not_raised():
     sc = _scenario([{"name": "steep", "shape": {"kind": "cone", "slope_deg": 80.0}, "friction": 0.5}])
     [s] = scenario_estimates(sc, [None])
-    assert not s.estimates and {m for m, _ in s.failed} == {"Croasdale (ISO 19906)", "Ralston (1977)"}
+    assert not s.estimates and {m for m, _ in s.failed} == {"Croasdale (ISO 19906)", "Ralston (1977)",
+                                                            "Elastic plate, edge line load over D"}
     assert all("friction" in why for _, why in s.failed)
 
 

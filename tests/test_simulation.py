@@ -1,5 +1,9 @@
 """Simulation-level behaviour: reproducibility, conservation in a crowded field, neighbour list, guard, results."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -159,3 +163,14 @@ def test_sphere_in_box_with_walls_settles_on_floor():
     k = 2.0 * 1e6
     assert sim.x[0, 2] == pytest.approx(0.1 - sim.m[0] * 9.81 / k, abs=1e-6)
     assert sim.wall_loads()[0, 2] == pytest.approx(-sim.m[0] * 9.81, rel=1e-3)  # the ice pushes down
+
+
+@pytest.mark.parametrize("env, first", [({}, "omp"), ({"NUMBA_THREADING_LAYER_PRIORITY": "workqueue tbb omp"},
+                                                      "workqueue")])
+def test_openmp_comes_before_tbb_unless_the_user_chose(env, first):
+    # TBB stayed ~50x slower after sharing the cores with another process (bench/threading_layers.py)
+    clean = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_THREADING_LAYER")}
+    out = subprocess.run([sys.executable, "-c", "import numba, ilss.kernels; "
+                          "print(numba.config.THREADING_LAYER_PRIORITY[0])"], env={**clean, **env},
+                         capture_output=True, text=True, check=True).stdout.split()
+    assert out == [first]

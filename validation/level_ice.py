@@ -31,6 +31,8 @@ SPEED = (1.0, 2.0, 3.0)
 TRAVEL_M, WINDOW_M = 65.0, 20.0
 #: left out unless --all: (h, v) of the costliest case
 COSTLY = {(0.5, 1.0)}
+#: the cone's element sizes [m]: 2h, and h (a resolution check, only with --all)
+CONE_ELEMENTS = (0.6, 0.3)
 #: a coarser buoyancy integration than the default (the elements are small and many)
 HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10}
 #: the default hull's half beam [m] and the sheet's modulus (the default contact modulus) [Pa]
@@ -63,21 +65,23 @@ def ship_case(h: float, v: float) -> dict:
     }
 
 
-def cone_case() -> dict:
+def cone_case(element_m: float = 0.6) -> dict:
+    """The cone in 0.3 m ice with elements element_m wide: 30 s with 0.6 m elements (2 h), 20 s with finer ones
+    (the time step falls with the element size; about 40 min on 2 cores with 0.3 m elements)."""
     return {
-        "name": "cone_h0.3", "seed": 1,
+        "name": "cone_h0.3" if element_m == 0.6 else f"cone_h0.3_d{element_m:g}", "seed": 1,
         "domain": {"x_min": -30.0, "x_max": 30.0, "y_min": -14.0, "y_max": 14.0, "z_min": -8.0, "z_max": 8.0,
                    "periodic_x": False, "periodic_y": False},
         "ice": {"field": "level", "thickness_m": 0.3, "drift_m_s": [0.5, 0.0, 0.0],
                 "region": {"x_min": -20.0, "x_max": -2.6, "y_min": -10.0, "y_max": 10.0},
-                "level": {"element_diameter_m": 0.6, "fixed_edges": ["x_min", "y_min", "y_max"]},
+                "level": {"element_diameter_m": element_m, "fixed_edges": ["x_min", "y_min", "y_max"]},
                 "material": {"flexural_strength_Pa": 0.5e6, "compressive_strength_Pa": 2.0e6}},
         "water": {"current_m_s": [0.5, 0.0, 0.0]},
         "hydro": HYDRO,
         "structures": [{"name": "cone", "shape": {"kind": "cone", "waterline_diameter_m": 4.0, "slope_deg": 60.0,
                                                   "upward": True}}],
         "loads": {"steady_start_s": 8.0},
-        "time": {"duration_s": 30.0},
+        "time": {"duration_s": 30.0 if element_m == 0.6 else 20.0},
         "output": {"frame_interval_s": 1.0, "series_interval_s": 0.02},
     }
 
@@ -88,7 +92,7 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
         out.update({c["name"]: c for c in (ship_case(h, v) for h in THICKNESS for v in SPEED
                                             if everything or (h, v) not in COSTLY)})
     if only in (None, "cone"):
-        out[cone_case()["name"]] = cone_case()
+        out.update({c["name"]: c for c in (cone_case(d) for d in CONE_ELEMENTS if everything or d == 0.6)})
     return out
 
 
@@ -116,7 +120,8 @@ def main(argv=None) -> None:
     r = sub.add_parser("run")
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--only", choices=["ship", "cone"])
-    r.add_argument("--all", action="store_true", help="also the costliest case (h = 0.5 m at 1 m/s)")
+    r.add_argument("--all", action="store_true",
+                   help="also the costliest ship case (h = 0.5 m at 1 m/s) and the cone with 0.3 m elements")
     sub.add_parser("table")
     args = ap.parse_args(argv)
     if args.command == "run":
@@ -124,7 +129,8 @@ def main(argv=None) -> None:
     else:
         from validation_table import write_table
 
-        write_table(OUT, ROOT.parent / "docs" / "validation.md", THICKNESS, SPEED)
+        write_table(OUT, ROOT.parent / "docs" / "validation.md", THICKNESS, SPEED,
+                    [cone_case(d)["name"] for d in CONE_ELEMENTS])
 
 
 if __name__ == "__main__":

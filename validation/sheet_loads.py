@@ -39,8 +39,9 @@ def sheet(free: str | None, x_max: float = 16.0, y_half: float = 12.0) -> Simula
         "time": {"duration_s": 100.0}}))
 
 
-def lift(sim: Simulation, loaded: np.ndarray, batch: int = 20) -> tuple[float, float]:
-    """(first bond broken, loaded elements loose) loads [N] under an upward load rising at RATE."""
+def lift(sim: Simulation, loaded: np.ndarray, batch: int = 20) -> tuple[float, float, np.ndarray]:
+    """(first bond broken, loaded elements loose) loads [N] under an upward load rising at RATE, and the elements
+    of the piece that came loose with the middle loaded element (none if nothing came loose)."""
     sim.step(int(2.0 / sim.dt))  # settle at the floating draft
     t0, first = sim.time, math.nan
     while sim.time - t0 < 40.0:
@@ -54,8 +55,8 @@ def lift(sim: Simulation, loaded: np.ndarray, batch: int = 20) -> tuple[float, f
         if sim.bonds.broken_total:
             _, labels = sim.bonds.clusters(sim.n)
             if np.any(labels[loaded] != np.bincount(labels).argmax()):
-                return first, load
-    return first, math.nan
+                return first, load, np.flatnonzero(labels == labels[loaded[len(loaded) // 2]])
+    return first, math.nan, np.array([], int)
 
 
 def westergaard(a: float, edge: bool) -> float:
@@ -80,7 +81,7 @@ def westergaard_cases() -> None:
         centre = np.array([8.0 if free is None else sim.x[:, 0].min(), 0.0])
         dist = np.hypot(sim.x[:, 0] - centre[0], sim.x[:, 1] - centre[1])
         loaded = np.flatnonzero(dist <= radius + 1e-6) if radius > 0 else np.array([np.argmin(dist)])
-        first, loose = lift(sim, loaded)
+        first, loose, _ = lift(sim, loaded)
         ref = westergaard(max(radius, D / 2), edge=free is not None)
         print(f"{name:<28}{first / UNIT:>12.3f}{loose / UNIT:>12.3f}{ref / UNIT:>12.3f}   Westergaard")
 
@@ -93,12 +94,15 @@ def edge_row_case(half_width: float, length: float) -> None:
     row = np.flatnonzero(np.isclose(sim.x[:, 1], sim.x[:, 1].min()))
     middle = sim.x[row, 0][np.argmin(np.abs(sim.x[row, 0] - length / 2))]
     loaded = row[np.abs(sim.x[row, 0] - middle) <= half_width + 1e-6]
-    first, loose = lift(sim, loaded)
+    first, loose, piece = lift(sim, loaded)
+    edge = sim.x[row, 1].min()
     plate = floating_plate_edge_load(width_m=len(loaded) * D, thickness_m=H, flexural_strength_Pa=SIGMA_F,
                                      youngs_modulus_Pa=E, poisson_ratio=NU)
     name = f"{len(loaded) * D:g} m of the edge row"
     print(f"{name:<28}{first / UNIT:>12.3f}{loose / UNIT:>12.3f}{plate.first_crack_N / UNIT:>12.3f}   plate, first "
-          f"({plate.first_crack_direction}) crack; {plate.circumferential_N / UNIT:.3f} circumferential")
+          f"({plate.first_crack_direction}) crack; {plate.circumferential_N / UNIT:.3f} circumferential, "
+          f"{plate.circumferential_x_m:.1f} m from the edge; the piece that came loose: {len(piece)} elements, "
+          f"reaching {sim.x[piece, 1].max() - edge + D / 2 if len(piece) else math.nan:.2f} m from the edge")
 
 
 def main() -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -9,8 +10,7 @@ import xarray as xr
 from scipy.signal import find_peaks
 
 from ilss.analysis.statistics import signal_stats
-from ilss.empirical import Estimate, floating_plate_edge_load, results_estimates
-from ilss.material import ice_properties
+from ilss.empirical import Estimate, results_estimates
 from ilss.loads import ice_resistance, load_direction
 from ilss.scenario import parse_scenario
 
@@ -74,78 +74,135 @@ def ship_rows(out: Path, thickness, speed) -> list[str]:
     return rows
 
 
-def cone_rows(out: Path) -> list[str]:
-    path = out / "cone_h0.3" / "results.nc"
+def ratio_row(label: str, value_N: float, croasdale_N: float, ralston_N: float) -> str:
+    """A cone table row: the value and its ratios to Croasdale and Ralston [kN]."""
+    return (f"| {label} | {value_N / 1e3:.1f} | {croasdale_N / 1e3:.1f} | {value_N / croasdale_N:.2f} | "
+            f"{ralston_N / 1e3:.1f} | {value_N / ralston_N:.2f} |")
+
+
+@dataclass(frozen=True)
+class ConeLoads:
+    """The DEM's horizontal load on the cone along the drift over the steady window [N], and what broke."""
+
+    start_s: float
+    end_s: float
+    mean: float
+    std: float
+    max: float
+    max_sample_s: float  # the series interval: the largest value is a mean over it
+    breaking: np.ndarray  # the load at each breaking: maxima above mean + 1 std, 0.5 s apart
+    period_s: float  # the dominant period (Welch)
+    advance_m: float  # drift x period
+    elements: int
+    element_m: float
+    pieces: np.ndarray  # elements in each piece broken off by end_s (the frame at or before it)
+
+
+def cone_loads(ds, sc, end_s: float | None = None) -> ConeLoads:
+    """The load statistics from the steady start to end_s [s] (None: to the end of the run)."""
+    res = ice_resistance(ds)[0]
+    e, _ = load_direction(ds, 0, sc)
+    t = ds["time"].values
+    end = res.end_s if end_s is None else min(end_s, res.end_s)
+    load = ds["structure_force"].values[:, 0] @ e
+    stats = signal_stats(t, load, start_s=res.start_s, end_s=end)
+    dt = float(np.median(np.diff(t)))
+    w = (t >= res.start_s) & (t <= end)
+    cycle = find_peaks(load[w], height=stats.mean + stats.std, distance=max(1, int(0.5 / dt)))
+    # broken-off pieces: the clusters of the frame at the window's end that are not the sheet itself
+    frame = int(np.flatnonzero(ds["frame_time"].values <= end + 1e-9)[-1])
+    sizes = np.bincount(ds["cluster"].values[frame])
+    pieces = np.sort(sizes[sizes > 0])[:-1]  # all but the largest cluster (the sheet)
+    period = 1.0 / stats.peak_frequency_Hz if stats.peak_frequency_Hz > 0 else float("nan")
+    drift = float(np.hypot(*(np.array(sc.ice.drift_m_s[:2]))))
+    return ConeLoads(res.start_s, end, stats.mean, stats.std, stats.max, dt, cycle[1]["peak_heights"], period,
+                     drift * period, int(ds.sizes["floe"]), float(ds["diameter"].values.mean()), pieces)
+
+
+def piece_summary(c: ConeLoads) -> str:
+    """'N single elements, M larger pieces (median size sqrt(area) = X m)'."""
+    larger = c.pieces[c.pieces > 1]
+    size = np.sqrt(np.median(larger) * np.pi / 4) * c.element_m if len(larger) else float("nan")
+    return (f"{np.count_nonzero(c.pieces == 1)} single elements, {len(larger)} larger pieces (median size "
+            f"sqrt(area) = {size:.2f} m)")
+
+
+def cone_rows(out: Path, name: str) -> list[str]:
+    path = out / name / "results.nc"
     if not path.exists():
         return ["(cone run missing)"]
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         sc = _scenario(ds)
-        res = ice_resistance(ds)[0]
-        e, _ = load_direction(ds, 0, sc)
-        t = ds["time"].values
-        load = ds["structure_force"].values[:, 0] @ e
-        stats = signal_stats(t, load, start_s=res.start_s)
-        # the load at each breaking: maxima above mean + 1 std, 0.5 s apart (as stats.peaks counts them)
-        w = t >= res.start_s
-        cycle = find_peaks(load[w], height=stats.mean + stats.std, distance=max(1, int(0.5 / np.median(np.diff(t)))))
-        cycle_peaks = cycle[1]["peak_heights"]
+        c = cone_loads(ds, sc)
         est = _estimates(ds, sc)
-        # broken-off pieces: the clusters of the last frame that are not the sheet itself
-        labels = ds["cluster"].values[-1]
-        sizes = np.bincount(labels)
-        d = float(ds["diameter"].values.mean())
-        area = np.sort(sizes)[:-1] * np.pi * d * d / 4  # all but the largest cluster (the sheet)
-        pieces = area[area > 2 * np.pi * d * d / 4]  # more than two elements
-    croasdale = _pick(est, "Croasdale")
+    croasdale, plate = _pick(est, "Croasdale"), _pick(est, "Elastic plate")
     xi = croasdale.details["xi [-]"]
-    ice = ice_properties(sc)
-    plate = floating_plate_edge_load(width_m=sc.structures[0].shape.waterline_diameter_m, thickness_m=ice.thickness_m,
-                                     flexural_strength_Pa=ice.flexural_strength_Pa,
-                                     youngs_modulus_Pa=ice.youngs_modulus_Pa, poisson_ratio=ice.poisson_ratio)
-    drift = float(np.hypot(*(np.array(sc.ice.drift_m_s[:2]))))
-    period = 1.0 / stats.peak_frequency_Hz if stats.peak_frequency_Hz > 0 else float("nan")
-    cro, ral = _value(_pick(est, "Croasdale")), _value(_pick(est, "Ralston"))
-    lines = [
+    first_crack_label = next(k for k in plate.components if k.startswith("first crack"))
+    along_edge = plate.components["crack along the edge"]
+    along_edge_m = plate.details["distance of the crack along the edge [m]"]
+    cro, ral = _value(croasdale), _value(_pick(est, "Ralston"))
+    breaking = croasdale.components["breaking"]
+    return [
         "| quantity | DEM | Croasdale (ISO 19906) | DEM/Croasdale | Ralston | DEM/Ralston |",
         "|---|---|---|---|---|---|",
-        f"| mean horizontal load [kN] | {stats.mean / 1e3:.1f} | {cro / 1e3:.1f} | {stats.mean / cro:.2f} | "
-        f"{ral / 1e3:.1f} | {stats.mean / ral:.2f} |",
-        f"| peak horizontal load [kN] (largest {1e3 * float(np.median(np.diff(t))):.0f} ms mean) | "
-        f"{stats.max / 1e3:.1f} | {cro / 1e3:.1f} | {stats.max / cro:.2f} | {ral / 1e3:.1f} | {stats.max / ral:.2f} |",
-        f"| mean load at breaking [kN] (the {len(cycle_peaks)} peaks above mean + 1 std) | "
-        f"{cycle_peaks.mean() / 1e3:.1f} | {cro / 1e3:.1f} | {cycle_peaks.mean() / cro:.2f} | {ral / 1e3:.1f} | "
-        f"{cycle_peaks.mean() / ral:.2f} |",
-        f"| elastic plate, a line load over D at the edge, times xi = {xi:.2f} [kN]: first crack "
-        f"({plate.first_crack_direction}) | {plate.first_crack_N * xi / 1e3:.1f} | {cro / 1e3:.1f} | "
-        f"{plate.first_crack_N * xi / cro:.2f} | {ral / 1e3:.1f} | {plate.first_crack_N * xi / ral:.2f} |",
-        f"| the same, crack along the edge ({plate.circumferential_x_m:.1f} m from it) | "
-        f"{plate.circumferential_N * xi / 1e3:.1f} | {cro / 1e3:.1f} | {plate.circumferential_N * xi / cro:.2f} | "
-        f"{ral / 1e3:.1f} | {plate.circumferential_N * xi / ral:.2f} |",
+        ratio_row("mean horizontal load [kN]", c.mean, cro, ral),
+        ratio_row(f"peak horizontal load [kN] (largest {1e3 * c.max_sample_s:.0f} ms mean)", c.max, cro, ral),
+        ratio_row(f"mean load at breaking [kN] (the {len(c.breaking)} peaks above mean + 1 std)", c.breaking.mean(),
+                  cro, ral),
+        ratio_row(f"elastic plate, a line load over D at the edge, times xi = {xi:.2f} [kN]: {first_crack_label}",
+                  plate.value_N, cro, ral),
+        ratio_row(f"the same, crack along the edge ({along_edge_m:.1f} m from it)", along_edge, cro, ral),
         "",
-        f"- window {res.start_s:g}-{res.end_s:g} s; std {stats.std / 1e3:.1f} kN; peaks above mean + 1 std: "
-        f"{stats.peaks}; dominant period of the load {period:.2f} s (Welch)",
-        f"- Croasdale's terms: breaking {croasdale.components['breaking'] / 1e3:.1f} kN, ride-up "
-        f"{croasdale.components['ride-up'] / 1e3:.1f}, lifting {croasdale.components['lifting'] / 1e3:.1f}, pile-up "
-        f"{croasdale.components['pile-up'] / 1e3:.1f}, rotation {croasdale.components['rotation'] / 1e3:.1f} kN, "
-        f"times {croasdale.details['amplification [-]']:.2f}; the DEM's load at breaking is "
-        f"{cycle_peaks.mean() / croasdale.components['breaking']:.2f} and its largest load "
-        f"{stats.max / croasdale.components['breaking']:.2f} of the breaking term, whose beam width D + pi^2 L_c/4 "
-        f"makes it {croasdale.components['breaking'] / (plate.circumferential_N * xi):.2f} of the elastic plate's "
-        f"crack along the edge",
-        f"- ice advance per load period (drift {drift:g} m/s x period): {drift * period:.2f} m",
-        f"- broken-off pieces at the end: {len(pieces)}, median size sqrt(area) = "
-        f"{np.sqrt(np.median(pieces)) if len(pieces) else float('nan'):.2f} m",
+        f"- window {c.start_s:g}-{c.end_s:g} s; std {c.std / 1e3:.1f} kN; dominant period of the load "
+        f"{c.period_s:.2f} s (Welch)",
+        f"- Croasdale's terms: breaking {breaking / 1e3:.1f} kN, ride-up {croasdale.components['ride-up'] / 1e3:.1f}, "
+        f"lifting {croasdale.components['lifting'] / 1e3:.1f}, pile-up {croasdale.components['pile-up'] / 1e3:.1f}, "
+        f"rotation {croasdale.components['rotation'] / 1e3:.1f} kN, times "
+        f"{croasdale.details['amplification [-]']:.2f}; the DEM's load at breaking is "
+        f"{c.breaking.mean() / breaking:.2f} and its largest load {c.max / breaking:.2f} of the breaking term, whose "
+        f"beam width D + pi^2 L_c/4 makes it {breaking / along_edge:.2f} of the elastic plate's crack along the edge",
+        f"- ice advance per load period (drift x period): {c.advance_m:.2f} m",
+        f"- broken off by the end: {piece_summary(c)}",
     ]
-    return lines
 
 
-def write_table(out: Path, target: Path, thickness, speed) -> None:
+def resolution_rows(out: Path, names) -> list[str]:
+    """The cone runs `names` (elements of different sizes) over the window of the shortest: the loads against
+    Croasdale's breaking term, and the breaking length."""
+    paths = [out / name / "results.nc" for name in names]
+    ends = []
+    for path in paths:
+        if path.exists():
+            with xr.open_dataset(path, engine="h5netcdf") as ds:
+                ends.append(float(ds["time"].values[-1]))
+    end = min(ends, default=None)
+    rows = [f"Both over the steady window up to {end:g} s, the end of the shorter run." if end is not None else "", "",
+            "| elements [m] | elements | mean [kN] | largest [kN] | load at breaking [kN] | load at breaking / "
+            "Croasdale's breaking term | period [s] | ice advance per period [m] | broken off by the window's end |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    for name, path in zip(names, paths, strict=True):
+        if not path.exists():
+            rows.append(f"| ({name} not run; `run --all`) | | | | | | | | |")
+            continue
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            sc = _scenario(ds)
+            c = cone_loads(ds, sc, end)
+            breaking = _pick(_estimates(ds, sc), "Croasdale").components["breaking"]
+        rows.append(f"| {c.element_m:g} | {c.elements} | {c.mean / 1e3:.1f} | {c.max / 1e3:.1f} | "
+                    f"{c.breaking.mean() / 1e3:.1f} | {c.breaking.mean() / breaking:.2f} | {c.period_s:.2f} | "
+                    f"{c.advance_m:.2f} | {piece_summary(c)} |")
+    return rows
+
+
+def write_table(out: Path, target: Path, thickness, speed, cone_runs) -> None:
+    """cone_runs: the cone runs' names, the table's case first, then the same with other element sizes."""
     head = target.read_text().split("<!-- results -->")[0] if target.exists() else "# Validation\n\n"
     body = ["<!-- results -->", "", "### Icebreaker in level ice", "",
             "| h [m] | v [m/s] | DEM resistance [kN] (mean ± std) | Lindqvist [kN] | DEM/Lindqvist | "
             "DEM/Lindqvist's breaking terms | Riska [kN] | DEM/Riska | mean lateral load [kN] | "
             "ice load on the flat bottom [kN] (share of a full layer) | bonds broken |",
             "|---|---|---|---|---|---|---|---|---|---|---|", *ship_rows(out, thickness, speed), "",
-            "### Upward-breaking cone in drifting level ice (h = 0.3 m)", "", *cone_rows(out), ""]
+            "### Upward-breaking cone in drifting level ice (h = 0.3 m)", "", *cone_rows(out, cone_runs[0]), "",
+            "### The cone with finer elements", "", *resolution_rows(out, cone_runs), ""]
     target.write_text(head + "\n".join(body))
     print(f"wrote {target}")

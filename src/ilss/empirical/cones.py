@@ -1,4 +1,5 @@
-"""Level ice failing in bending against a sloping structure or a cone: Croasdale (ISO 19906) and Ralston (1977).
+"""Level ice failing in bending against a sloping structure or a cone: Croasdale (ISO 19906), Ralston (1977) and
+the elastic plate's bracket of the breaking load.
 
 Angles: alpha = slope of the structure's face to the horizontal. mu = ice-structure friction. The
 formulas are written for upward-breaking faces (the ice rides up). For a downward-breaking cone the
@@ -13,6 +14,7 @@ import math
 from scipy.special import ellipe, ellipk
 
 from .common import Estimate, require
+from .plates import floating_plate_edge_load
 
 #: Ralston's plastic-limit constant for the Tresca yield criterion [-]
 RALSTON_Y = 2.711
@@ -26,6 +28,11 @@ def _slope_and_friction(slope_deg: float, friction: float) -> tuple[float, float
         raise ValueError(f"friction = {mu:g} is not allowed with slope_deg = {slope_deg:g}: the face needs "
                          f"friction < 1/tan(slope) = {1 / math.tan(alpha):.3g}")
     return alpha, mu
+
+
+def _xi(alpha: float, mu: float) -> float:
+    """Horizontal over vertical load of a sloping face [-]: (sin alpha + mu cos alpha) / (cos alpha - mu sin alpha)."""
+    return (math.sin(alpha) + mu * math.cos(alpha)) / (math.cos(alpha) - mu * math.sin(alpha))
 
 
 def croasdale_load(*, diameter_m: float, slope_deg: float, thickness_m: float, flexural_strength_Pa: float,
@@ -81,7 +88,7 @@ def croasdale_load(*, diameter_m: float, slope_deg: float, thickness_m: float, f
     rho_i = require("ice_density_kg_m3", ice_density_kg_m3, 0, rho_w, unit="kg/m^3")
     g = require("gravity_m_s2", gravity_m_s2, 0, unit="m/s^2")
 
-    xi = (math.sin(alpha) + mu * math.cos(alpha)) / (math.cos(alpha) - mu * math.sin(alpha))
+    xi = _xi(alpha, mu)
     L_c = (E * h**3 / (12 * rho_w * g * (1 - nu**2))) ** 0.25
     width = D + math.pi**2 * L_c / 4
     breaking = 0.68 * xi * sigma * (rho_w * g * h**5 / E) ** 0.25 * width
@@ -103,6 +110,34 @@ def croasdale_load(*, diameter_m: float, slope_deg: float, thickness_m: float, f
                      "rotation": rotation},
                     vertical_N=total / xi,
                     details={"xi [-]": xi, "L_c [m]": L_c, "amplification [-]": amplification})
+
+
+def elastic_plate_cone_load(*, diameter_m: float, slope_deg: float, thickness_m: float, flexural_strength_Pa: float,
+                            youngs_modulus_Pa: float, friction: float, poisson_ratio: float = 0.3,
+                            water_density_kg_m3: float = 1025.0, gravity_m_s2: float = 9.81) -> Estimate:
+    """The breaking load of a cone D wide bracketed by the elastic floating plate under an edge line load [N].
+
+    The cone's vertical load V is taken as a line load over D at the sheet's free edge (ilss.empirical.plates,
+    after Kerr & Kwak 1993); the horizontal load is H = xi V with xi = (sin alpha + mu cos alpha)/(cos alpha -
+    mu sin alpha), as in Croasdale's method. value_N = xi P_1, where P_1 is the load of the plate's first crack
+    (radial, at the edge under the load, for D up to about 3 l): the load at which an elastic-brittle sheet
+    starts to break. The component "crack along the edge" = xi P_c, where P_c is the load at which the moment
+    across lines parallel to the edge reaches sigma_f h^2/6: what an intact plate would carry, and what the
+    beam width D + pi^2 L_c/4 of Croasdale's breaking term reproduces (docs/formulas.md section 3.3).
+    Breaking only: no ride-up, rubble or block rotation.
+    """
+    alpha, mu = _slope_and_friction(slope_deg, friction)
+    plate = floating_plate_edge_load(width_m=diameter_m, thickness_m=thickness_m,
+                                     flexural_strength_Pa=flexural_strength_Pa, youngs_modulus_Pa=youngs_modulus_Pa,
+                                     poisson_ratio=poisson_ratio, water_density_kg_m3=water_density_kg_m3,
+                                     gravity_m_s2=gravity_m_s2)
+    xi = _xi(alpha, mu)
+    return Estimate("Elastic plate, edge line load over D (Kerr & Kwak 1993)", xi * plate.first_crack_N,
+                    {f"first crack ({plate.first_crack_direction})": xi * plate.first_crack_N,
+                     "crack along the edge": xi * plate.circumferential_N},
+                    vertical_N=plate.first_crack_N,
+                    details={"xi [-]": xi, "l [m]": plate.characteristic_length_m,
+                             "distance of the crack along the edge [m]": plate.circumferential_x_m})
 
 
 def _croasdale_rubble(D, alpha, mu, h, h_r, rubble_angle_deg, rubble_friction_angle_deg, porosity, cohesion,

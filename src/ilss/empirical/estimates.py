@@ -11,11 +11,12 @@ speed |ice.drift_m_s + water.current_m_s| in the horizontal. Methods by shape ki
   L_par for both (the icebreaker's mesh values are shown as a check).
 - pile: ISO 19906 crushing (C_R of temperate regions, 1.8 MPa) and Korzhavin (I = 2.5, m = 0.9, k = 0.45).
 - multi_leg: the same per leg, times the number of legs (every leg in undisturbed ice: an upper bound).
-- cone: Croasdale (ISO 19906) and Ralston. D = waterline diameter, alpha = slope; the ice rides up
-  (down, for a downward-breaking cone, with the buoyancy rho_w - rho_i as its weight) to the end of
-  the conical part: rubble height h_r = cone_height_m / 2 and top diameter D_T = D - cone_height_m /
-  tan(alpha); rubble porosity 0.3, rubble angle min(45 deg, alpha - 5 deg), rubble friction angle =
-  rubble angle, no cohesion (ILSS-DEM choices: the scenario has no rubble inputs).
+- cone: Croasdale (ISO 19906), Ralston, and the elastic plate's first crack and crack along the edge
+  under a line load over D, times xi (ilss.empirical.cones.elastic_plate_cone_load). D = waterline diameter,
+  alpha = slope; the ice rides up (down, for a downward-breaking cone, with the buoyancy rho_w - rho_i as its
+  weight) to the end of the conical part: rubble height h_r = cone_height_m / 2 and top diameter D_T = D -
+  cone_height_m / tan(alpha); rubble porosity 0.3, rubble angle min(45 deg, alpha - 5 deg), rubble friction
+  angle = rubble angle, no cohesion (ILSS-DEM choices: the scenario has no rubble inputs).
 - plate, tank: no formula.
 """
 
@@ -32,7 +33,7 @@ import numpy as np
 from ..mesh import TriMesh
 from ..scenario import Scenario, Structure
 from .common import Estimate
-from .cones import croasdale_load, ralston_load
+from .cones import croasdale_load, elastic_plate_cone_load, ralston_load
 from .hull import HullParameters, hull_parameters
 from .piles import ISO_REFERENCE_STRENGTH_PA, iso19906_crushing, korzhavin_load
 from .ships import lindqvist_resistance, riska_resistance
@@ -198,7 +199,8 @@ def _times_legs(per_leg: Estimate, legs: int) -> Estimate:
 
 
 def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
-    """Croasdale and Ralston for a cone; ride-up to the end of the conical part (see the module docstring)."""
+    """Croasdale, Ralston and the elastic plate's bracket for a cone; ride-up to the end of the conical part (module
+    docstring)."""
     shape = st.shape
     D, alpha = shape.waterline_diameter_m, shape.slope_deg
     h_r = shape.cone_height_m / 2
@@ -221,7 +223,13 @@ def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
                             friction=mu, top_diameter_m=D_T, ice_density_kg_m3=weight, water_density_kg_m3=ice.rho_w,
                             gravity_m_s2=ice.g)
 
-    return [("Croasdale (ISO 19906)", croasdale), ("Ralston (1977)", ralston)], more
+    def plate():
+        return elastic_plate_cone_load(diameter_m=D, slope_deg=alpha, thickness_m=ice.h,
+                                       flexural_strength_Pa=ice.sigma_f, youngs_modulus_Pa=ice.E, friction=mu,
+                                       poisson_ratio=ice.nu, water_density_kg_m3=ice.rho_w, gravity_m_s2=ice.g)
+
+    return [("Croasdale (ISO 19906)", croasdale), ("Ralston (1977)", ralston),
+            ("Elastic plate, edge line load over D", plate)], more
 
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
