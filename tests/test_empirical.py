@@ -457,7 +457,7 @@ def test_a_formula_that_cannot_run_is_reported_not_raised():
     sc = _scenario([{"name": "steep", "shape": {"kind": "cone", "slope_deg": 80.0}, "friction": 0.5}])
     [s] = scenario_estimates(sc, [None])
     assert not s.estimates and {m for m, _ in s.failed} == {"Croasdale (ISO 19906)", "Ralston (1977)",
-                                                            "Elastic plate, edge line load over D"}
+                                                            "Elastic plate, edge line load over D (Kerr & Kwak 1993)"}
     assert all("friction" in why for _, why in s.failed)
 
 

@@ -31,8 +31,8 @@ SPEED = (1.0, 2.0, 3.0)
 TRAVEL_M, WINDOW_M = 65.0, 20.0
 #: left out unless --all: (h, v) of the costliest case
 COSTLY = {(0.5, 1.0)}
-#: the cone's element sizes [m]: 2h, and h (a resolution check, only with --all)
-CONE_ELEMENTS = (0.6, 0.3)
+#: the cone's element sizes [m]: 2h (the case), then 4h and h (a resolution check, only with --all)
+CONE_ELEMENTS = (0.6, 1.2, 0.3)
 #: a coarser buoyancy integration than the default (the elements are small and many)
 HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10}
 #: the default hull's half beam [m] and the sheet's modulus (the default contact modulus) [Pa]
@@ -66,8 +66,8 @@ def ship_case(h: float, v: float) -> dict:
 
 
 def cone_case(element_m: float = 0.6) -> dict:
-    """The cone in 0.3 m ice with elements element_m wide: 30 s with 0.6 m elements (2 h), 20 s with finer ones
-    (the time step falls with the element size; about 40 min on 2 cores with 0.3 m elements)."""
+    """The cone in 0.3 m ice with elements element_m wide: 30 s with 0.6 m elements (2 h), 20 s with others
+    (the time step falls with the element size: about 30 min on one core with 0.3 m elements)."""
     return {
         "name": "cone_h0.3" if element_m == 0.6 else f"cone_h0.3_d{element_m:g}", "seed": 1,
         "domain": {"x_min": -30.0, "x_max": 30.0, "y_min": -14.0, "y_max": 14.0, "z_min": -8.0, "z_max": 8.0,

@@ -176,18 +176,19 @@ def resolution_rows(out: Path, names) -> list[str]:
             with xr.open_dataset(path, engine="h5netcdf") as ds:
                 ends.append(float(ds["time"].values[-1]))
     end = min(ends, default=None)
-    rows = [f"Both over the steady window up to {end:g} s, the end of the shorter run." if end is not None else "", "",
+    rows = [f"All over the steady window up to {end:g} s, the end of the shortest run." if end is not None else "", "",
             "| elements [m] | elements | mean [kN] | largest [kN] | load at breaking [kN] | load at breaking / "
             "Croasdale's breaking term | period [s] | ice advance per period [m] | broken off by the window's end |",
             "|---|---|---|---|---|---|---|---|---|"]
+    done = []
     for name, path in zip(names, paths, strict=True):
         if not path.exists():
             rows.append(f"| ({name} not run; `run --all`) | | | | | | | | |")
             continue
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             sc = _scenario(ds)
-            c = cone_loads(ds, sc, end)
-            breaking = _pick(_estimates(ds, sc), "Croasdale").components["breaking"]
+            done.append((cone_loads(ds, sc, end), _pick(_estimates(ds, sc), "Croasdale").components["breaking"]))
+    for c, breaking in sorted(done, key=lambda run: -run[0].element_m):
         rows.append(f"| {c.element_m:g} | {c.elements} | {c.mean / 1e3:.1f} | {c.max / 1e3:.1f} | "
                     f"{c.breaking.mean() / 1e3:.1f} | {c.breaking.mean() / breaking:.2f} | {c.period_s:.2f} | "
                     f"{c.advance_m:.2f} | {piece_summary(c)} |")
@@ -203,6 +204,6 @@ def write_table(out: Path, target: Path, thickness, speed, cone_runs) -> None:
             "ice load on the flat bottom [kN] (share of a full layer) | bonds broken |",
             "|---|---|---|---|---|---|---|---|---|---|---|", *ship_rows(out, thickness, speed), "",
             "### Upward-breaking cone in drifting level ice (h = 0.3 m)", "", *cone_rows(out, cone_runs[0]), "",
-            "### The cone with finer elements", "", *resolution_rows(out, cone_runs), ""]
+            "### The cone with other element sizes", "", *resolution_rows(out, cone_runs), ""]
     target.write_text(head + "\n".join(body))
     print(f"wrote {target}")

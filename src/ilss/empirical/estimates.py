@@ -229,7 +229,7 @@ def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
                                        poisson_ratio=ice.nu, water_density_kg_m3=ice.rho_w, gravity_m_s2=ice.g)
 
     return [("Croasdale (ISO 19906)", croasdale), ("Ralston (1977)", ralston),
-            ("Elastic plate, edge line load over D", plate)], more
+            ("Elastic plate, edge line load over D (Kerr & Kwak 1993)", plate)], more
 
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
