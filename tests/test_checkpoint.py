@@ -109,8 +109,11 @@ def test_resume_refuses_another_scenario_or_a_missing_checkpoint(reference, tmp_
 
 def test_results_file_can_be_read_while_the_run_writes_it(reference):
     out = reference / "live"
-    # ten times as long as the others, so that it is still running when read; stopped once read
-    (reference / "long.toml").write_text(tomli_w.dumps(dict(SCENARIO, time={**SCENARIO["time"], "duration_s": 40.0})))
+    # ten times as long as the others and writing a sample every 2 s of simulated time, so that it is still
+    # running when read and the reader finds the file between two writes; stopped once read
+    (reference / "long.toml").write_text(tomli_w.dumps(dict(
+        SCENARIO, time={**SCENARIO["time"], "duration_s": 40.0},
+        output={**SCENARIO["output"], "frame_interval_s": 4.0, "series_interval_s": 2.0})))
     proc = _ilss(str(reference / "long.toml"), "-o", str(out), wait=False)
     try:
         time.sleep(0.5)
@@ -122,9 +125,12 @@ def test_results_file_can_be_read_while_the_run_writes_it(reference):
                 break
             except (OSError, KeyError, RuntimeError):  # opened in the middle of an append: try again
                 assert time.monotonic() - t0 < 60
-                time.sleep(0.1)
+                time.sleep(0.05)
         assert ds.attrs["status"] == "running" and ds.sizes["floe"] > 10
         ds.close()
+        while not (out / "checkpoint.npz").exists():  # the run loop, with its signal handlers, has started
+            assert proc.poll() is None, proc.stderr.read()
+            time.sleep(0.02)
     finally:
         proc.send_signal(signal.SIGINT)
         proc.wait(timeout=300)
