@@ -107,6 +107,12 @@ def test_resume_refuses_another_scenario_or_a_missing_checkpoint(reference, tmp_
     assert os.path.exists(reference / "ref" / "results.nc")
 
 
+#: a reader in a process of its own, as the live viewer is: prints the status and the floes, or fails
+READER = ("import sys, xarray as xr\n"
+          "with xr.open_dataset(sys.argv[1], engine='h5netcdf') as ds:\n"
+          "    print(ds.attrs['status'], ds.sizes['floe'])")
+
+
 def test_results_file_can_be_read_while_the_run_writes_it(reference):
     out = reference / "live"
     # ten times as long as the others and writing a sample every 2 s of simulated time, so that it is still
@@ -116,18 +122,16 @@ def test_results_file_can_be_read_while_the_run_writes_it(reference):
         output={**SCENARIO["output"], "frame_interval_s": 4.0, "series_interval_s": 2.0})))
     proc = _ilss(str(reference / "long.toml"), "-o", str(out), wait=False)
     try:
-        time.sleep(0.5)
         t0 = time.monotonic()
         while True:  # the file is complete on disk at start-up, then every few seconds
             assert proc.poll() is None, proc.stderr.read()
-            try:
-                ds = xr.open_dataset(out / "results.nc", engine="h5netcdf")
+            read = subprocess.run([sys.executable, "-c", READER, str(out / "results.nc")], capture_output=True,
+                                  text=True)
+            if read.returncode == 0:  # else opened in the middle of an append (or not yet there): try again
                 break
-            except (OSError, KeyError, RuntimeError):  # opened in the middle of an append: try again
-                assert time.monotonic() - t0 < 60
-                time.sleep(0.05)
-        assert ds.attrs["status"] == "running" and ds.sizes["floe"] > 10
-        ds.close()
+            assert time.monotonic() - t0 < 60, read.stderr
+        status, floes = read.stdout.split()
+        assert status == "running" and int(floes) > 10
         while not (out / "checkpoint.npz").exists():  # the run loop, with its signal handlers, has started
             assert proc.poll() is None, proc.stderr.read()
             time.sleep(0.02)
