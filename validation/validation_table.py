@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -169,25 +170,21 @@ def cone_rows(out: Path, name: str) -> list[str]:
 def resolution_rows(out: Path, names) -> list[str]:
     """The cone runs `names` (elements of different sizes) over the window of the shortest: the loads against
     Croasdale's breaking term, and the breaking length."""
-    paths = [out / name / "results.nc" for name in names]
-    ends = []
-    for path in paths:
-        if path.exists():
-            with xr.open_dataset(path, engine="h5netcdf") as ds:
-                ends.append(float(ds["time"].values[-1]))
-    end = min(ends, default=None)
+    paths = {name: out / name / "results.nc" for name in names}
+    missing = [f"| ({name} not run; `run --all`) | | | | | | | | |" for name, path in paths.items()
+               if not path.exists()]
+    with ExitStack() as stack:
+        runs = [stack.enter_context(xr.open_dataset(path, engine="h5netcdf")) for path in paths.values()
+                if path.exists()]
+        end = min((float(ds["time"].values[-1]) for ds in runs), default=None)
+        done = []
+        for ds in runs:
+            sc = _scenario(ds)
+            done.append((cone_loads(ds, sc, end), _pick(_estimates(ds, sc), "Croasdale").components["breaking"]))
     rows = [f"All over the steady window up to {end:g} s, the end of the shortest run." if end is not None else "", "",
             "| elements [m] | elements | mean [kN] | largest [kN] | load at breaking [kN] | load at breaking / "
             "Croasdale's breaking term | period [s] | ice advance per period [m] | broken off by the window's end |",
-            "|---|---|---|---|---|---|---|---|---|"]
-    done = []
-    for name, path in zip(names, paths, strict=True):
-        if not path.exists():
-            rows.append(f"| ({name} not run; `run --all`) | | | | | | | | |")
-            continue
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            sc = _scenario(ds)
-            done.append((cone_loads(ds, sc, end), _pick(_estimates(ds, sc), "Croasdale").components["breaking"]))
+            "|---|---|---|---|---|---|---|---|---|", *missing]
     for c, breaking in sorted(done, key=lambda run: -run[0].element_m):
         rows.append(f"| {c.element_m:g} | {c.elements} | {c.mean / 1e3:.1f} | {c.max / 1e3:.1f} | "
                     f"{c.breaking.mean() / 1e3:.1f} | {c.breaking.mean() / breaking:.2f} | {c.period_s:.2f} | "
