@@ -24,6 +24,8 @@ from pathlib import Path
 import numpy as np
 import tomli_w
 
+from ilss.empirical import characteristic_length
+
 ROOT = Path(__file__).resolve().parent
 OUT = ROOT / "out"
 THICKNESS = (0.5, 0.8, 1.0)
@@ -42,7 +44,7 @@ HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
 def sheet_half_width(h: float) -> float:
     """B/2 + 2.5 l, rounded up to 1 m [m]: beyond about 2.5 l = 2.5 (E h^3/(12 (1 - nu^2) rho_w g))^(1/4) the hull's
     load no longer bends the sheet, so the held side edges do not clamp the ice the hull breaks."""
-    l = (MODULUS_PA * h**3 / (12 * (1 - 0.3**2) * 1025.0 * 9.81)) ** 0.25
+    l = characteristic_length(h, MODULUS_PA)
     return float(np.ceil(HALF_BEAM_M + 2.5 * l))
 
 

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from ilss.empirical import floating_plate_edge_load
+from ilss.empirical import characteristic_length, floating_plate_edge_load
 from ilss.scenario import scenario_from_dict
 from ilss.simulation import Simulation
 
@@ -61,7 +61,7 @@ def lift(sim: Simulation, loaded: np.ndarray, batch: int = 20) -> tuple[float, f
 
 def westergaard(a: float, edge: bool) -> float:
     """Load [N] at which Westergaard's maximum bending stress reaches sigma_f (loaded radius a [m])."""
-    l = (E * H ** 3 / (12 * (1 - NU ** 2) * 1025.0 * 9.81)) ** 0.25
+    l = characteristic_length(H, E, NU)
     b = a if a >= 1.724 * H else math.sqrt(1.6 * a * a + H * H) - 0.675 * H
     if edge:
         per_load = 0.572 / H ** 2 * (4 * math.log10(l / b) + 0.359)

@@ -14,7 +14,7 @@ import math
 from scipy.special import ellipe, ellipk
 
 from .common import Estimate, require
-from .plates import floating_plate_edge_load
+from .plates import characteristic_length, floating_plate_edge_load
 
 #: Ralston's plastic-limit constant for the Tresca yield criterion [-]
 RALSTON_Y = 2.711
@@ -89,7 +89,7 @@ def croasdale_load(*, diameter_m: float, slope_deg: float, thickness_m: float, f
     g = require("gravity_m_s2", gravity_m_s2, 0, unit="m/s^2")
 
     xi = _xi(alpha, mu)
-    L_c = (E * h**3 / (12 * rho_w * g * (1 - nu**2))) ** 0.25
+    L_c = characteristic_length(h, E, nu, rho_w, g)
     width = D + math.pi**2 * L_c / 4
     breaking = 0.68 * xi * sigma * (rho_w * g * h**5 / E) ** 0.25 * width
     rotation = 1.5 * D * h**2 * rho_i * g * math.cos(alpha) / (math.sin(alpha) - mu * math.cos(alpha))

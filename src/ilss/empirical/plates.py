@@ -28,7 +28,14 @@ import numpy as np
 
 from .common import require
 
-__all__ = ["PlateEdgeLoad", "edge_line_load_fields", "floating_plate_edge_load"]
+__all__ = ["PlateEdgeLoad", "characteristic_length", "edge_line_load_fields", "floating_plate_edge_load"]
+
+
+def characteristic_length(thickness_m: float, youngs_modulus_Pa: float, poisson_ratio: float = 0.3,
+                          water_density_kg_m3: float = 1025.0, gravity_m_s2: float = 9.81) -> float:
+    """l = (E h^3 / (12 (1 - nu^2) rho_w g))^(1/4) [m]: the floating sheet's characteristic length (Hetenyi 1946)."""
+    return (youngs_modulus_Pa * thickness_m**3
+            / (12 * (1 - poisson_ratio**2) * water_density_kg_m3 * gravity_m_s2)) ** 0.25
 
 
 def edge_line_load_fields(width: float, poisson_ratio: float, x: np.ndarray, y: np.ndarray,
@@ -103,7 +110,7 @@ def floating_plate_edge_load(*, width_m: float, thickness_m: float, flexural_str
     nu = require("poisson_ratio", poisson_ratio, 0, 0.5, low_closed=True)
     rho_w = require("water_density_kg_m3", water_density_kg_m3, 0, unit="kg/m^3")
     g = require("gravity_m_s2", gravity_m_s2, 0, unit="m/s^2")
-    l = (E * h**3 / (12 * (1 - nu**2) * rho_w * g)) ** 0.25
+    l = characteristic_length(h, E, nu, rho_w, g)
     width = w / l
     x = 4.0 * np.linspace(0.0, 1.0, 121) ** 1.5
     y = np.unique(np.concatenate([np.linspace(0.0, width / 2, 81), width / 2 + 3.0 * np.linspace(0, 1, 81) ** 1.5]))
