@@ -20,8 +20,8 @@ sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value
 --all repeats the two 2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater);
 the other checks, the cone's other element sizes among them, run without it, each against its case without it
 (named ..._noheave). The crushing check (with --all, or alone with --only crushing and the cases it is checked
-against): the 2 m/s ships at h = 1 and 0.5 m and the cone with crushing at the structure at the ice's compressive
-strength, constant (..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
+against, about 3 h on 2 cores): every ship of the main set and the cone with crushing at the structure at the ice's
+compressive strength, constant (..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
 
 from __future__ import annotations
 
@@ -55,10 +55,9 @@ STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)
 FLOW_SHIPS = ((1.0, 2.0), (0.8, 2.0))
 #: the bow check (only with --all): the h = 1 m, 2 m/s ship with its hull's bow changed (name suffix: shape keys)
 BOW_CHECK = {"flare0": {"flare_deg": 0.0}, "flare45": {"flare_deg": 45.0}, "keel65": {"keel_entrance_angle_deg": 65.0}}
-#: the crushing check (with --all or --only crushing): these ships (h, v) and the cone with crushing at the
+#: the crushing check (with --all or --only crushing): the main set's ships and the cone with crushing at the
 #: structure, the pressure at 1 m^2 the ice's compressive strength (2 MPa); CRUSHING: name suffix -> pressure-area
 #: exponent (the ships take "crush" only)
-CRUSHING_SHIPS = ((1.0, 2.0), (0.5, 2.0))
 CRUSHING = {"crush": 0.0, "crush_pa": -0.5}
 
 
@@ -158,14 +157,18 @@ def cone_case(element_m: float = 0.6, modulus_Pa: float = MODULUS_PA, flow: bool
     }, modulus_Pa), flow), heave, base, surface)
 
 
+def main_ships(everything: bool = True) -> list[tuple[float, float]]:
+    """(h, v) of the main set's ships, the costliest only if everything."""
+    return [(h, v) for h in THICKNESS for v in SPEED if everything or (h, v) not in COSTLY]
+
+
 def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
     if only == "crushing":  # the crushing check and the cases it is checked against
-        plain = [ship_case(h, v) for h, v in CRUSHING_SHIPS] + [cone_case()]
-        return {c["name"]: c for c in plain + crushing_cases()}
+        plain = [ship_case(h, v) for h, v in main_ships(everything)] + [cone_case()]
+        return {c["name"]: c for c in plain + crushing_cases(everything)}
     out = {}
     if only in (None, "ship"):
-        out.update({c["name"]: c for c in (ship_case(h, v) for h in THICKNESS for v in SPEED
-                                            if everything or (h, v) not in COSTLY)})
+        out.update({c["name"]: c for c in (ship_case(h, v) for h, v in main_ships(everything))})
         if everything:
             out.update({c["name"]: c for c in [ship_case(h, v, heave=False) for h, v in FLOW_SHIPS]
                         + [ship_case(h, v, surface="open_water") for h, v in FLOW_SHIPS]
@@ -183,9 +186,9 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
     return out
 
 
-def crushing_cases() -> list[dict]:
-    """The crushing check: the ships of CRUSHING_SHIPS with the pressure constant, the cone with each law."""
-    return ([crushing_case(ship_case(h, v), "crush") for h, v in CRUSHING_SHIPS]
+def crushing_cases(everything: bool = True) -> list[dict]:
+    """The crushing check: the main set's ships with the pressure constant, the cone with each law."""
+    return ([crushing_case(ship_case(h, v), "crush") for h, v in main_ships(everything)]
             + [crushing_case(cone_case(), law) for law in CRUSHING])
 
 
@@ -244,7 +247,7 @@ def main(argv=None) -> None:
                         "flow check (two ships and the cone with the water flowing round them) and the bow check "
                         "(the h = 1 m, 2 m/s ship with other bows); and the heave check (the two 2 m/s ships and the "
                         "cone without the sheet's heave added mass and with the open water's value of it); and the "
-                        "crushing check (the 2 m/s ships at h = 1 and 0.5 m and the cone, crushing at the structure)")
+                        "crushing check (every ship and the cone, crushing at the structure)")
     sub.add_parser("table")
     args = ap.parse_args(argv)
     if args.command == "run":

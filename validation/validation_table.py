@@ -11,6 +11,7 @@ import numpy as np
 import xarray as xr
 from scipy.signal import find_peaks
 
+from ice_placement import FORE_M, ice_placement, placement_row
 from ilss.analysis.breaking import IceBreaking, breaking_summary, ice_breaking
 from ilss.analysis.statistics import signal_stats
 from ilss.empirical import Estimate, results_estimates
@@ -68,13 +69,24 @@ def bottom_load(ds, sc, start_s: float) -> tuple[float, float]:
     return force, force / layer
 
 
-def ship_rows(out: Path, thickness, speed) -> list[str]:
+def ship_table(out: Path, thickness, speed, suffix: str = "", how: str = "run --all") -> list[str]:
+    """The ship table, header and rows, of the runs ship_h<h>_v<v><suffix>."""
+    return ["| h [m] | v [m/s] | DEM resistance [kN] (mean ± std) | Lindqvist [kN] | DEM/Lindqvist | "
+            "DEM/Lindqvist's breaking terms | (DEM + Lindqvist's submersion term)/Lindqvist | Riska [kN] | "
+            "DEM/Riska | mean lateral load [kN] | "
+            "ice load on the flat bottom [kN] (share of a full layer) | bonds broken | pieces freed from the sheet in "
+            "the window (single elements), larger ones median length x width [m] |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|", *ship_rows(out, thickness, speed, suffix, how)]
+
+
+def ship_rows(out: Path, thickness, speed, suffix: str = "", how: str = "run --all") -> list[str]:
+    """The ship table's rows: the runs ship_h<h>_v<v><suffix> (`how` runs a missing one)."""
     rows = []
     for h in thickness:
         for v in speed:
-            path = out / f"ship_h{h:g}_v{v:g}" / "results.nc"
+            path = out / f"ship_h{h:g}_v{v:g}{suffix}" / "results.nc"
             if not path.exists():
-                rows.append(f"| {h:g} | {v:g} | (not run; `run --all`) | | | | | | | | | | |")
+                rows.append(f"| {h:g} | {v:g} | (not run; `{how}`) | | | | | | | | | | |")
                 continue
             with xr.open_dataset(path, engine="h5netcdf") as ds:
                 res = ice_resistance(ds)[0]
@@ -296,6 +308,19 @@ def group_rows(out: Path, groups, row, how: str, columns: int) -> list[str]:
     return rows
 
 
+def run_rows(out: Path, names, row, how: str, columns: int) -> list[str]:
+    """row(name, ds) for each run of names; a run missing is a row naming it and `how` to run it."""
+    rows = []
+    for name in names:
+        path = out / name / "results.nc"
+        if not path.exists():
+            rows.append(f"| ({name}: not run; `{how}`) |" + " |" * (columns - 1))
+            continue
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            rows.append(row(name, ds))
+    return rows
+
+
 def bow_rows(out: Path, names) -> list[str]:
     """The same ship with other bows (names: the default hull first): the DEM against Lindqvist, whose psi follows
     from the stem and entrance angles alone, and where on the hull the ice pushes."""
@@ -303,35 +328,42 @@ def bow_rows(out: Path, names) -> list[str]:
             "DEM/Lindqvist's breaking terms | ice normal force on the bow within 2.25 m of the waterline / below "
             "[kN] | ice load on the flat bottom [kN] | pieces freed from the sheet (single elements), larger ones "
             "median length x width [m] |", "|---|---|---|---|---|---|---|---|---|"]
-    for name in names:
-        path = out / name / "results.nc"
-        if not path.exists():
-            rows.append(f"| ({name}: not run; `run --all`) | | | | | | | | |")
-            continue
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            sc = _scenario(ds)
-            res = ice_resistance(ds)[0]
-            lq = _pick(_estimates(ds, sc), "Lindqvist")
-            shape = sc.structures[0].shape
-            flare = hull_parameters(shape_mesh(sc.structures[0])).flare_deg
-            window = ds["time"].values >= res.start_s
-            normal = ds["panel_normal_force"].values[window].mean(axis=0)
-            corners = ds["structure_vertices"].values[ds["structure_triangles"].values.astype(int)]
-            z = corners[:, :, 2].mean(axis=1)
-            bow = corners[:, :, 0].mean(axis=1) > 0
-            band = float(normal[bow & (z > -2.25)].sum())
-            deep = float(normal[bow & (z <= -2.25)].sum())
-            bottom = bottom_load(ds, sc, res.start_s)[0]
-            freed = ice_breaking(ds, 0, start_s=res.start_s)
-            heave = heave_flag(heave_kind(ds))
-        keel = shape.keel_entrance_angle_deg
-        label = (f"flare_deg = {shape.flare_deg:g}" + (f", keel_entrance_angle_deg = {keel:g}" if keel else "")
-                 + (" (the default)" if name == names[0] else "") + (f", {heave}" if heave else ""))
-        rows.append(f"| {label} | {flare:.1f} | {res.mean_N / 1e3:.0f} ± {res.std_N / 1e3:.0f} | "
-                    f"{lq.value_N / 1e3:.0f} | {res.mean_N / lq.value_N:.2f} | "
-                    f"{res.mean_N / lindqvist_breaking(lq):.2f} | {band / 1e3:.0f} / {deep / 1e3:.0f} | "
-                    f"{bottom / 1e3:.0f} | {piece_cell(freed)} |")
-    return rows
+    return rows + run_rows(out, names, lambda name, ds: _bow_row(ds, name == names[0]), "run --all", 9)
+
+
+def _bow_row(ds, default: bool) -> str:
+    sc = _scenario(ds)
+    res = ice_resistance(ds)[0]
+    lq = _pick(_estimates(ds, sc), "Lindqvist")
+    shape = sc.structures[0].shape
+    flare = hull_parameters(shape_mesh(sc.structures[0])).flare_deg
+    window = ds["time"].values >= res.start_s
+    normal = ds["panel_normal_force"].values[window].mean(axis=0)
+    corners = ds["structure_vertices"].values[ds["structure_triangles"].values.astype(int)]
+    z = corners[:, :, 2].mean(axis=1)
+    bow = corners[:, :, 0].mean(axis=1) > 0
+    band = float(normal[bow & (z > -2.25)].sum())
+    deep = float(normal[bow & (z <= -2.25)].sum())
+    bottom = bottom_load(ds, sc, res.start_s)[0]
+    freed = ice_breaking(ds, 0, start_s=res.start_s)
+    heave = heave_flag(heave_kind(ds))
+    keel = shape.keel_entrance_angle_deg
+    label = (f"flare_deg = {shape.flare_deg:g}" + (f", keel_entrance_angle_deg = {keel:g}" if keel else "")
+             + (" (the default)" if default else "") + (f", {heave}" if heave else ""))
+    return (f"| {label} | {flare:.1f} | {res.mean_N / 1e3:.0f} ± {res.std_N / 1e3:.0f} | "
+            f"{lq.value_N / 1e3:.0f} | {res.mean_N / lq.value_N:.2f} | "
+            f"{res.mean_N / lindqvist_breaking(lq):.2f} | {band / 1e3:.0f} / {deep / 1e3:.0f} | "
+            f"{bottom / 1e3:.0f} | {piece_cell(freed)} |")
+
+
+def placement_rows(out: Path, names) -> list[str]:
+    """Where the broken ice lies along the bow (validation/ice_placement.py), one row per ship run."""
+    rows = [f"| run | channel width [m] (B + 2h) | pieces within {FORE_M:g} m of the stem, per frame | under the bow "
+            "[%] | afloat beside it [%] | submerged outside it (under the sheet) [%] | deeper than half the draft "
+            "[%] | deepest [m] |", "|---|---|---|---|---|---|---|---|"]
+    return rows + run_rows(out, names, lambda name, ds: placement_row(
+        f"{name} ({contact_kind(_scenario(ds))})", ice_placement(ds, ice_resistance(ds)[0].start_s),
+        float(ds["thickness"].values[0])), "run --only crushing --all", 8)
 
 
 def contact_kind(sc) -> str:
@@ -351,7 +383,7 @@ def crushing_rows(out: Path, groups) -> list[str]:
             "peaks/formula | mean lateral load [kN] | dominant period (Welch) [s] | pieces freed from the sheet "
             "(single elements), larger ones median length x width [m] |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    return rows + group_rows(out, groups, _crushing_row, "run --only crushing", 12)
+    return rows + group_rows(out, groups, _crushing_row, "run --only crushing --all", 12)
 
 
 def _crushing_row(name: str, ds, end_s: float) -> str:
@@ -391,13 +423,7 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
     check_pairs: (run, the same with one thing changed); bow_runs: the h = 1 m, 2 m/s ship, then other bows;
     crushing_groups: (run, the same with crushing at the structure, ...)."""
     head = target.read_text().split("<!-- results -->")[0] if target.exists() else "# Validation\n\n"
-    body = ["<!-- results -->", "", "### Icebreaker in level ice", "",
-            "| h [m] | v [m/s] | DEM resistance [kN] (mean ± std) | Lindqvist [kN] | DEM/Lindqvist | "
-            "DEM/Lindqvist's breaking terms | (DEM + Lindqvist's submersion term)/Lindqvist | Riska [kN] | "
-            "DEM/Riska | mean lateral load [kN] | "
-            "ice load on the flat bottom [kN] (share of a full layer) | bonds broken | pieces freed from the sheet in "
-            "the window (single elements), larger ones median length x width [m] |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|", *ship_rows(out, thickness, speed), "",
+    body = ["<!-- results -->", "", "### Icebreaker in level ice", "", *ship_table(out, thickness, speed), "",
             heave_note(out, [f"ship_h{h:g}_v{v:g}" for h in thickness for v in speed]), "",
             "### Upward-breaking cone in drifting level ice (h = 0.3 m)", "", *cone_rows(out, cone_run),
             heave_note(out, [cone_run]), "",
@@ -409,6 +435,17 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
             "", *check_rows(out, check_pairs), "",
             "### The hull's bow", "", "The ship at h = 1 m, 2 m/s; the same sheet, speed and window.", "",
             *bow_rows(out, bow_runs), "",
+            "### The icebreaker with crushing at the structure", "",
+            "The ships of the first table with crushing at the ice-structure contact at the ice's compressive "
+            "strength, 2 MPa, constant (`..._crush`; docs/physics.md §11.4).", "",
+            *ship_table(out, thickness, speed, "_crush", "run --only crushing --all"), "",
+            "### Where the broken ice lies along the bow", "",
+            "Over the frames of the steady window (validation/ice_placement.py): the channel's width between the "
+            "sheet's inner edges, and the pieces within "
+            f"{FORE_M:g} m of the stem by place: inside the waterline's half breadth (under the bow's underwater "
+            "surface), outside it afloat, outside it submerged (under the intact sheet at the channel's edge).", "",
+            *placement_rows(out, [f"ship_h{h:g}_v{v:g}{s}" for s in ("", "_crush") for h in thickness
+                                  for v in speed]), "",
             "### Crushing at the ice-structure contact", "",
             "Each case of the tables above with the elastic contact, as run with its crushing runs (`run --only "
             "crushing` writes it into the main run's folder), then with crushing at the structure (docs/physics.md "

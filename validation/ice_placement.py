@@ -1,0 +1,86 @@
+"""Where the broken ice lies along a ship's bow in level ice: the channel's width and the pieces' places.
+
+Over the frames from the steady window's start, for the pieces (elements not in the largest cluster, the sheet)
+within FORE_M of the stem's waterline: under the bow (inside the waterline's half breadth b(x), so below the
+hull's underwater surface), afloat beside it (outside b, centre above -1.5 h), or submerged outside it (outside
+b, below -1.5 h: under the intact sheet at the channel's edge); and the share deeper than half the draft. The
+channel's width is the gap between the sheet's inner edges (element centres less one element) FORE_M - 10 m to
+FORE_M behind the stem.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+#: the fore body looked at [m behind the stem's waterline]; the channel is broken this far in every window
+FORE_M = 45.0
+
+
+@dataclass(frozen=True)
+class IcePlacement:
+    channel_width_m: float
+    beam_m: float
+    pieces_per_frame: float
+    under_bow: float
+    afloat_beside: float
+    submerged_outside: float
+    below_half_draft: float
+    deepest_m: float
+
+
+def waterline(vertices: np.ndarray, triangles: np.ndarray, z: float) -> np.ndarray:
+    """The hull's section at height z: its points (x, y) [m]."""
+    mesh = trimesh.Trimesh(vertices, triangles, process=False)
+    return mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0]).vertices[:, :2]
+
+
+def half_breadth(section: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """b(x): the section's |y| interpolated along x over its points [m]."""
+    order = np.argsort(section[:, 0])
+    return np.interp(x, section[order, 0], np.abs(section[order, 1]))
+
+
+def ice_placement(ds, start_s: float) -> IcePlacement:
+    """The broken ice along the bow of the run's ship (structure 0) over its frames from start_s."""
+    h = float(ds["thickness"].values[0])
+    tri = ds["structure_triangles"].values.astype(int)
+    v0 = ds["structure_vertices"].values
+    section = waterline(v0, tri, -0.5 * h)
+    stem0 = float(section[:, 0].max())
+    draft = -float(v0[:, 2].min())
+    frames = np.flatnonzero(ds["frame_time"].values >= start_s)
+    counts = np.zeros(4)
+    n, deepest, widths = 0, 0.0, []
+    for f in frames:
+        shift = ds["structure_position"].values[f, 0] - ds["structure_position"].values[0, 0]
+        x = ds["position"].values[f]
+        cluster = ds["cluster"].values[f]
+        ids, sizes = np.unique(cluster, return_counts=True)
+        sheet = cluster == ids[np.argmax(sizes)]
+        xi = x[:, 0] - (stem0 + shift[0])
+        fore = (xi > -FORE_M) & (xi <= 0.0)
+        b = half_breadth(section, x[:, 0] - shift[0])
+        ay, z = np.abs(x[:, 1] - shift[1]), x[:, 2]
+        pieces = fore & ~sheet
+        inside = ay < b
+        counts += [(pieces & inside).sum(), (pieces & ~inside & (z > -1.5 * h)).sum(),
+                   (pieces & ~inside & (z <= -1.5 * h)).sum(), (pieces & (z < -0.5 * draft)).sum()]
+        n += int(pieces.sum())
+        deepest = max(deepest, float(-z[pieces].min()) if pieces.any() else 0.0)
+        edge = (xi > -FORE_M) & (xi <= -FORE_M + 10.0) & sheet
+        left, right = edge & (x[:, 1] > shift[1]), edge & (x[:, 1] < shift[1])
+        if left.any() and right.any():
+            widths.append(x[left, 1].min() - x[right, 1].max() - float(ds["diameter"].values[0]))
+    share = counts / max(n, 1)
+    return IcePlacement(float(np.mean(widths)) if widths else float("nan"), 2.0 * float(np.abs(section[:, 1]).max()),
+                        n / max(len(frames), 1), *share, deepest)
+
+
+def placement_row(name: str, p: IcePlacement, h: float) -> str:
+    """A table row: the channel against B + 2h, the pieces' places in per cent."""
+    return (f"| {name} | {p.channel_width_m:.1f} ({p.beam_m + 2 * h:.1f}) | {p.pieces_per_frame:.0f} | "
+            f"{100 * p.under_bow:.0f} | {100 * p.afloat_beside:.0f} | {100 * p.submerged_outside:.0f} | "
+            f"{100 * p.below_half_draft:.1f} | {p.deepest_m:.1f} |")
