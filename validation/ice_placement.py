@@ -21,6 +21,9 @@ FORE_M = 45.0
 
 @dataclass(frozen=True)
 class IcePlacement:
+    """The channel's mean width and the hull's beam [m]; the pieces per frame; the shares of the pieces under the
+    bow, afloat beside it, submerged outside it and deeper than half the draft [-]; the deepest piece [m]."""
+
     channel_width_m: float
     beam_m: float
     pieces_per_frame: float
@@ -31,7 +34,7 @@ class IcePlacement:
     deepest_m: float
 
 
-def waterline(vertices: np.ndarray, triangles: np.ndarray, z: float) -> np.ndarray:
+def hull_section(vertices: np.ndarray, triangles: np.ndarray, z: float) -> np.ndarray:
     """The hull's section at height z: its points (x, y) [m]."""
     mesh = trimesh.Trimesh(vertices, triangles, process=False)
     return mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0]).vertices[:, :2]
@@ -48,16 +51,17 @@ def ice_placement(ds, start_s: float) -> IcePlacement:
     h = float(ds["thickness"].values[0])
     tri = ds["structure_triangles"].values.astype(int)
     v0 = ds["structure_vertices"].values
-    section = waterline(v0, tri, -0.5 * h)
+    section = hull_section(v0, tri, -0.5 * h)
     stem0 = float(section[:, 0].max())
     draft = -float(v0[:, 2].min())
     frames = np.flatnonzero(ds["frame_time"].values >= start_s)
+    positions, clusters = ds["position"].values, ds["cluster"].values
+    ship, element = ds["structure_position"].values[:, 0], float(ds["diameter"].values[0])
     counts = np.zeros(4)
     n, deepest, widths = 0, 0.0, []
     for f in frames:
-        shift = ds["structure_position"].values[f, 0] - ds["structure_position"].values[0, 0]
-        x = ds["position"].values[f]
-        cluster = ds["cluster"].values[f]
+        shift = ship[f] - ship[0]
+        x, cluster = positions[f], clusters[f]
         ids, sizes = np.unique(cluster, return_counts=True)
         sheet = cluster == ids[np.argmax(sizes)]
         xi = x[:, 0] - (stem0 + shift[0])
@@ -73,7 +77,7 @@ def ice_placement(ds, start_s: float) -> IcePlacement:
         edge = (xi > -FORE_M) & (xi <= -FORE_M + 10.0) & sheet
         left, right = edge & (x[:, 1] > shift[1]), edge & (x[:, 1] < shift[1])
         if left.any() and right.any():
-            widths.append(x[left, 1].min() - x[right, 1].max() - float(ds["diameter"].values[0]))
+            widths.append(x[left, 1].min() - x[right, 1].max() - element)
     share = counts / max(n, 1)
     return IcePlacement(float(np.mean(widths)) if widths else float("nan"), 2.0 * float(np.abs(section[:, 1]).max()),
                         n / max(len(frames), 1), *share, deepest)
