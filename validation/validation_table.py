@@ -308,19 +308,6 @@ def group_rows(out: Path, groups, row, how: str, columns: int) -> list[str]:
     return rows
 
 
-def run_rows(out: Path, names, row, how: str, columns: int) -> list[str]:
-    """row(name, ds) for each run of names; a run missing is a row naming it and `how` to run it."""
-    rows = []
-    for name in names:
-        path = out / name / "results.nc"
-        if not path.exists():
-            rows.append(f"| ({name}: not run; `{how}`) |" + " |" * (columns - 1))
-            continue
-        with xr.open_dataset(path, engine="h5netcdf") as ds:
-            rows.append(row(name, ds))
-    return rows
-
-
 def bow_rows(out: Path, names) -> list[str]:
     """The same ship with other bows (names: the default hull first): the DEM against Lindqvist, whose psi follows
     from the stem and entrance angles alone, and where on the hull the ice pushes."""
@@ -328,7 +315,8 @@ def bow_rows(out: Path, names) -> list[str]:
             "DEM/Lindqvist's breaking terms | ice normal force on the bow within 2.25 m of the waterline / below "
             "[kN] | ice load on the flat bottom [kN] | pieces freed from the sheet (single elements), larger ones "
             "median length x width [m] |", "|---|---|---|---|---|---|---|---|---|"]
-    return rows + run_rows(out, names, lambda name, ds: _bow_row(ds, name == names[0]), "run --all", 9)
+    return rows + group_rows(out, [[name] for name in names], lambda name, ds, end: _bow_row(ds, name == names[0]),
+                             "run --all", 9)
 
 
 def _bow_row(ds, default: bool) -> str:
@@ -361,7 +349,7 @@ def placement_rows(out: Path, names) -> list[str]:
     rows = [f"| run | channel width [m] (B + 2h) | pieces within {FORE_M:g} m of the stem, per frame | under the bow "
             "[%] | afloat beside it [%] | submerged outside it (under the sheet) [%] | deeper than half the draft "
             "[%] | deepest [m] |", "|---|---|---|---|---|---|---|---|"]
-    return rows + run_rows(out, names, lambda name, ds: placement_row(
+    return rows + group_rows(out, [[name] for name in names], lambda name, ds, end: placement_row(
         f"{name} ({contact_kind(_scenario(ds))})", ice_placement(ds, ice_resistance(ds)[0].start_s),
         float(ds["thickness"].values[0])), "run --only crushing --all", 8)
 
