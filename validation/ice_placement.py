@@ -13,7 +13,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
+
+from ilss.empirical.hull import _half_width as half_width  # the hull formulas' own section tools
+from ilss.empirical.hull import _section as hull_section
 
 #: the fore body looked at [m behind the stem's waterline]; the channel is broken this far in every window
 FORE_M = 45.0
@@ -34,25 +36,13 @@ class IcePlacement:
     deepest_m: float
 
 
-def hull_section(vertices: np.ndarray, triangles: np.ndarray, z: float) -> np.ndarray:
-    """The hull's section at height z: its points (x, y) [m]."""
-    mesh = trimesh.Trimesh(vertices, triangles, process=False)
-    return mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0]).vertices[:, :2]
-
-
-def half_breadth(section: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """b(x): the section's |y| interpolated along x over its points [m]."""
-    order = np.argsort(section[:, 0])
-    return np.interp(x, section[order, 0], np.abs(section[order, 1]))
-
-
 def ice_placement(ds, start_s: float) -> IcePlacement:
     """The broken ice along the bow of the run's ship (structure 0) over its frames from start_s."""
     h = float(ds["thickness"].values[0])
     tri = ds["structure_triangles"].values.astype(int)
     v0 = ds["structure_vertices"].values
-    section = hull_section(v0, tri, -0.5 * h)
-    stem0 = float(section[:, 0].max())
+    section = hull_section(v0, tri, -0.5 * h)  # segments (S, 2, 2) of the waterline
+    stem0 = float(np.nanmax(section[:, :, 0]))
     draft = -float(v0[:, 2].min())
     frames = np.flatnonzero(ds["frame_time"].values >= start_s)
     positions, clusters = ds["position"].values, ds["cluster"].values
@@ -66,7 +56,7 @@ def ice_placement(ds, start_s: float) -> IcePlacement:
         sheet = cluster == ids[np.argmax(sizes)]
         xi = x[:, 0] - (stem0 + shift[0])
         fore = (xi > -FORE_M) & (xi <= 0.0)
-        b = half_breadth(section, x[:, 0] - shift[0])
+        b = half_width(section, x[:, 0] - shift[0])
         ay, z = np.abs(x[:, 1] - shift[1]), x[:, 2]
         pieces = fore & ~sheet
         inside = ay < b
@@ -79,8 +69,9 @@ def ice_placement(ds, start_s: float) -> IcePlacement:
         if left.any() and right.any():
             widths.append(x[left, 1].min() - x[right, 1].max() - element)
     share = counts / max(n, 1)
-    return IcePlacement(float(np.mean(widths)) if widths else float("nan"), 2.0 * float(np.abs(section[:, 1]).max()),
-                        n / max(len(frames), 1), *share, deepest)
+    beam = 2.0 * float(np.nanmax(np.abs(section[:, :, 1])))
+    return IcePlacement(float(np.mean(widths)) if widths else float("nan"), beam, n / max(len(frames), 1), *share,
+                        deepest)
 
 
 def placement_row(name: str, p: IcePlacement, h: float) -> str:
