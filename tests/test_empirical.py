@@ -28,6 +28,7 @@ from ilss.empirical import (
     riska_resistance,
     scenario_estimates,
 )
+from ilss.empirical.hull import half_width, hull_section
 from ilss.hullforms import box, icebreaker_hull
 from ilss.loads import ice_resistance
 from ilss.mesh import write_ilss_hull
@@ -357,6 +358,16 @@ def test_hull_parameters_of_the_generated_icebreaker():
         assert p.parallel_length_m == pytest.approx(77.223, rel=0.02)
     p = hull_parameters(icebreaker_hull(stem_angle_deg=40.0, entrance_angle_deg=20.0, flare_deg=10.0))
     assert (p.stem_angle_deg, p.entrance_angle_deg, p.flare_deg) == pytest.approx((40.0, 20.0, 10.0), abs=1.0)
+
+
+def test_waterline_half_breadth_of_the_generated_icebreaker():
+    # the bow's waterline (comment above): y = 11.3 (1 - (1 - s/L_b)^k), L_b = 52.4499 m, k = 2.679874, s behind
+    # the FP at x = 78.6748; s = 5, 10, 30 m: 2.6607, 4.8896, 10.1373 m; none ahead of the stem
+    hull = icebreaker_hull()
+    waterline = hull_section(hull.vertices, hull.triangles, 0.0)
+    assert np.nanmax(waterline[:, :, 0]) == pytest.approx(78.6748, abs=1e-3)
+    b = half_width(waterline, 78.6748 - np.array([-1.0, 5.0, 10.0, 30.0]))
+    assert b == pytest.approx([0.0, 2.6607, 4.8896, 10.1373], rel=2e-3)  # chords of a 1.1 m mesh
 
 
 def test_hull_parameters_of_a_box_and_of_a_mesh_off_the_waterline():

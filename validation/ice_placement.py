@@ -14,8 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ilss.empirical.hull import _half_width as half_width  # the hull formulas' own section tools
-from ilss.empirical.hull import _section as hull_section
+from ilss.empirical.hull import half_width, hull_section  # the hull formulas' own section tools
 
 #: the fore body looked at [m behind the stem's waterline]; the channel is broken this far in every window
 FORE_M = 45.0

@@ -58,7 +58,7 @@ def hull_parameters(mesh: TriMesh, heading_deg: float = 0.0) -> HullParameters:
     c, s = math.cos(a), math.sin(a)
     v = mesh.vertices @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])  # world -> ship axes
     tri = mesh.triangles
-    wl = _section(v, tri, 0.0)
+    wl = hull_section(v, tri, 0.0)
     if not len(wl):
         raise ValueError(f"{mesh.name}: the hull mesh does not cross the waterline z = 0")
     pts = wl.reshape(-1, 2)
@@ -69,20 +69,20 @@ def hull_parameters(mesh: TriMesh, heading_deg: float = 0.0) -> HullParameters:
     if not dz > 0:
         raise ValueError(f"{mesh.name}: the hull mesh must reach both below and above the waterline")
     s1 = 0.05 * beam
-    entrance = math.degrees(math.atan(_half_width(wl, np.array([x_fp - s1]))[0] / s1))
+    entrance = math.degrees(math.atan(half_width(wl, np.array([x_fp - s1]))[0] / s1))
     xs = np.linspace(x_aft, x_fp, _SAMPLES)
-    full = _half_width(wl, xs) >= FULL_BREADTH * beam / 2
+    full = half_width(wl, xs) >= FULL_BREADTH * beam / 2
     if not full.any():
         raise ValueError(f"{mesh.name}: no part of the waterline reaches the full beam")
     bow = x_fp - float(xs[full].max())
     parallel = float(full.sum()) * (x_fp - x_aft) / (_SAMPLES - 1)
     x_mid = np.array([x_fp - 0.5 * bow])
-    flare = math.degrees(math.atan(float(_half_width(_section(v, tri, dz), x_mid)[0]
-                                         - _half_width(_section(v, tri, -dz), x_mid)[0]) / (2 * dz)))
+    flare = math.degrees(math.atan(float(half_width(hull_section(v, tri, dz), x_mid)[0]
+                                         - half_width(hull_section(v, tri, -dz), x_mid)[0]) / (2 * dz)))
     return HullParameters(x_fp - x_aft, beam, draught, _stem_angle(v, tri, dz), entrance, flare, bow, parallel)
 
 
-def _section(v: np.ndarray, tri: np.ndarray, z: float) -> np.ndarray:
+def hull_section(v: np.ndarray, tri: np.ndarray, z: float) -> np.ndarray:
     """(S, 2, 2): the segments (two (x, y) end points each) where the plane at height z cuts the mesh."""
     d = v[:, 2] - z
     d = np.where(d == 0.0, np.finfo(float).tiny, d)
@@ -100,7 +100,7 @@ def _section(v: np.ndarray, tri: np.ndarray, z: float) -> np.ndarray:
     return np.take_along_axis(pts, order[:, :, None], axis=1)
 
 
-def _half_width(segments: np.ndarray, xs: np.ndarray) -> np.ndarray:
+def half_width(segments: np.ndarray, xs: np.ndarray) -> np.ndarray:
     """Half the y extent of a section at each x in xs (0 where the section does not reach x)."""
     (x0, y0), (x1, y1) = segments[:, 0].T, segments[:, 1].T
     lo, hi = np.minimum(x0, x1), np.maximum(x0, x1)
@@ -114,6 +114,6 @@ def _half_width(segments: np.ndarray, xs: np.ndarray) -> np.ndarray:
 def _stem_angle(v: np.ndarray, tri: np.ndarray, dz: float) -> float:
     """Stem angle to the waterline [deg] from the foremost points of five sections in -dz..dz."""
     zs = np.linspace(-dz, dz, 5)
-    front = [float(_section(v, tri, z)[:, :, 0].max()) for z in zs]
+    front = [float(hull_section(v, tri, z)[:, :, 0].max()) for z in zs]
     run = float(np.polyfit(zs, front, 1)[0])  # dx/dz = 1/tan(phi)
     return math.degrees(math.atan2(1.0, run))
