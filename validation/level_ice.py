@@ -15,8 +15,10 @@ Cone: 4 m at the waterline, 60 deg, in a sheet 0.3 m thick (elements 0.6 m), 17.
 modulus check: the h = 1 m, 2 m/s ship and the cone with their sheets' bonds at sea ice's 5 GPa instead of the
 contact modulus (0.5 GPa); the flow check: the ships at h = 1 and 0.8 m, 2 m/s, and the cone, with the water
 flowing round the structure (hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with
-45 deg of flare, and with U-shaped sections below the flare (keel_entrance_angle_deg = 65). The main runs have the
-sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface = "ice");
+45 deg of flare, and with U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution
+check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core). The main
+runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value
+(sheet_heave_surface = "ice");
 --all repeats the two 2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater);
 the other checks, the cone's other element sizes among them, run without it, each against its case without it
 (named ..._noheave). The crushing check (with --all, or alone with --only crushing and the cases it is checked
@@ -49,6 +51,9 @@ CONE_ELEMENTS = (0.6, 1.2, 0.3)
 HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10, "sheet_heave_added_mass": True}
 #: the default hull's half beam [m] and the sheet's modulus (the default contact modulus) [Pa]
 HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
+#: the ship's resolution check (only with --all): the h = 1 m, 2 m/s ship with elements of 2, 4 and 1 m (2h, the
+#: case, then 4h and h: about 1 min and 1 h on one core)
+SHIP_ELEMENTS = (2.0, 4.0, 1.0)
 #: the modulus check (only with --all): the ship at h = 1 m, 2 m/s and the cone, their sheets at sea ice's 5 GPa
 STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)
 #: the flow check (only with --all): these ships (h, v) and the cone with the water flowing round the structure
@@ -114,15 +119,18 @@ def bow_case(suffix: str) -> dict:
 
 
 def ship_case(h: float, v: float, modulus_Pa: float = MODULUS_PA, flow: bool = False, heave: bool = True,
-              surface: str = "ice") -> dict:
+              surface: str = "ice", element_m: float | None = None) -> dict:
+    """The icebreaker at v in a sheet h thick with elements element_m wide (default 2 h; another size is named
+    ..._d<element_m>)."""
     half = sheet_half_width(h, modulus_Pa)
+    element_m = element_m or 2 * h
     return _heaving(_flowing(_stiff({
-        "name": f"ship_h{h:g}_v{v:g}", "seed": 1,
+        "name": f"ship_h{h:g}_v{v:g}" + ("" if element_m == 2 * h else f"_d{element_m:g}"), "seed": 1,
         "domain": {"x_min": -100.0, "x_max": 100.0 + TRAVEL_M, "y_min": -half - 5, "y_max": half + 5, "z_min": -12.0,
                    "z_max": 6.0, "periodic_x": False, "periodic_y": False},
         "ice": {"field": "level", "thickness_m": h,
                 "region": {"x_min": 80.0, "x_max": 80.0 + TRAVEL_M + 10.0, "y_min": -half, "y_max": half},
-                "level": {"element_diameter_m": 2 * h, "fixed_edges": ["x_max", "y_min", "y_max"]},
+                "level": {"element_diameter_m": element_m, "fixed_edges": ["x_max", "y_min", "y_max"]},
                 "material": {"flexural_strength_Pa": 0.5e6, "compressive_strength_Pa": 2.0e6}},
         "hydro": HYDRO,
         "structures": [{"name": "icebreaker", "shape": {"kind": "icebreaker"},
@@ -164,7 +172,8 @@ def main_ships(everything: bool = True) -> list[tuple[float, float]]:
 
 def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
     if only == "crushing":  # the crushing check and the cases it is checked against
-        plain = [ship_case(h, v) for h, v in main_ships(everything)] + [cone_case()]
+        plain = ([ship_case(h, v) for h, v in main_ships(everything)] + [cone_case()]
+                 + (resolution_ships() if everything else []))
         return {c["name"]: c for c in plain + crushing_cases(everything)}
     out = {}
     if only in (None, "ship"):
@@ -174,7 +183,7 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
                         + [ship_case(h, v, surface="open_water") for h, v in FLOW_SHIPS]
                         + [ship_case(*STIFF_SHIP, STIFF_PA, heave=False)]
                         + [ship_case(h, v, flow=True, heave=False) for h, v in FLOW_SHIPS]
-                        + [bow_case(k) for k in BOW_CHECK]})
+                        + [bow_case(k) for k in BOW_CHECK] + resolution_ships()})
     if only in (None, "cone"):
         out["cone_h0.3"] = cone_case()
         if everything:
@@ -186,10 +195,16 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
     return out
 
 
+def resolution_ships() -> list[dict]:
+    """The ship's resolution check: the h = 1 m, 2 m/s ship with elements of SHIP_ELEMENTS other than the case's."""
+    return [ship_case(1.0, 2.0, element_m=d) for d in SHIP_ELEMENTS[1:]]
+
+
 def crushing_cases(everything: bool = True) -> list[dict]:
-    """The crushing check: the main set's ships with the pressure constant, the cone with each law."""
-    return ([crushing_case(ship_case(h, v), "crush") for h, v in main_ships(everything)]
-            + [crushing_case(cone_case(), law) for law in CRUSHING])
+    """The crushing check: the main set's ships (and, if everything, the resolution check's) with the pressure
+    constant, the cone with each law."""
+    ships = [ship_case(h, v) for h, v in main_ships(everything)] + (resolution_ships() if everything else [])
+    return [crushing_case(c, "crush") for c in ships] + [crushing_case(cone_case(), law) for law in CRUSHING]
 
 
 def check_pairs() -> list[tuple[str, str]]:
@@ -245,7 +260,8 @@ def main(argv=None) -> None:
                    help="also the costliest ship case (h = 0.5 m at 1 m/s), the cone with 0.3 and 1.2 m elements, "
                         "the modulus check (the h = 1 m, 2 m/s ship and the cone with their sheets at 5 GPa), the "
                         "flow check (two ships and the cone with the water flowing round them) and the bow check "
-                        "(the h = 1 m, 2 m/s ship with other bows); and the heave check (the two 2 m/s ships and the "
+                        "(the h = 1 m, 2 m/s ship with other bows) and the ship's resolution check (that ship with "
+                        "elements of 4h and h); and the heave check (the two 2 m/s ships and the "
                         "cone without the sheet's heave added mass and with the open water's value of it); and the "
                         "crushing check (every ship and the cone, crushing at the structure)")
     sub.add_parser("table")
@@ -258,7 +274,8 @@ def main(argv=None) -> None:
         write_table(OUT, ROOT.parent / "docs" / "validation.md", THICKNESS, SPEED, cone_case()["name"],
                     [cone_case(d, heave=False)["name"] for d in CONE_ELEMENTS], check_pairs(),
                     [ship_case(1.0, 2.0, heave=False)["name"]] + [bow_case(k)["name"] for k in BOW_CHECK],
-                    crushing_groups())
+                    [[ship_case(1.0, 2.0, element_m=d)["name"] + suffix for d in SHIP_ELEMENTS]
+                     for suffix in ("", "_crush")], crushing_groups())
 
 
 if __name__ == "__main__":
