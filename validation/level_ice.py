@@ -16,7 +16,8 @@ modulus check: the h = 1 m, 2 m/s ship and the cone with their sheets' bonds at 
 contact modulus (0.5 GPa); the flow check: the ships at h = 1 and 0.8 m, 2 m/s, and the cone, with the water
 flowing round the structure (hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with
 45 deg of flare, and with U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution
-check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core). The main
+check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core), and the
+h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main
 runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value
 (sheet_heave_surface = "ice");
 --all repeats the two 2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater);
@@ -51,9 +52,10 @@ CONE_ELEMENTS = (0.6, 1.2, 0.3)
 HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10, "sheet_heave_added_mass": True}
 #: the default hull's half beam [m] and the sheet's modulus (the default contact modulus) [Pa]
 HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
-#: the ship's resolution check (only with --all): the h = 1 m, 2 m/s ship with elements of 2, 4 and 1 m (2h, the
-#: case, then 4h and h: about 1 min and 1 h on one core)
-SHIP_ELEMENTS = (2.0, 4.0, 1.0)
+#: the ship's resolution check (only with --all): (h, v) -> the element sizes [m], the case's (2h) first: the
+#: h = 1 m, 2 m/s ship with elements of 4h and h (about 1 min and 1 h on one core), and the h = 0.5 m, 2 m/s ship
+#: with elements of 4h (its jam, with the 1 m elements of h = 1 m, 2 m/s at h)
+SHIP_ELEMENTS = {(1.0, 2.0): (2.0, 4.0, 1.0), (0.5, 2.0): (1.0, 2.0)}
 #: the modulus check (only with --all): the ship at h = 1 m, 2 m/s and the cone, their sheets at sea ice's 5 GPa
 STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)
 #: the flow check (only with --all): these ships (h, v) and the cone with the water flowing round the structure
@@ -196,8 +198,8 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
 
 
 def resolution_ships() -> list[dict]:
-    """The ship's resolution check: the h = 1 m, 2 m/s ship with elements of SHIP_ELEMENTS other than the case's."""
-    return [ship_case(1.0, 2.0, element_m=d) for d in SHIP_ELEMENTS[1:]]
+    """The ship's resolution check: the ships of SHIP_ELEMENTS with their element sizes other than the case's."""
+    return [ship_case(h, v, element_m=d) for (h, v), sizes in SHIP_ELEMENTS.items() for d in sizes[1:]]
 
 
 def crushing_cases(everything: bool = True) -> list[dict]:
@@ -259,11 +261,11 @@ def main(argv=None) -> None:
     r.add_argument("--all", action="store_true",
                    help="also the costliest ship case (h = 0.5 m at 1 m/s), the cone with 0.3 and 1.2 m elements, "
                         "the modulus check (the h = 1 m, 2 m/s ship and the cone with their sheets at 5 GPa), the "
-                        "flow check (two ships and the cone with the water flowing round them) and the bow check "
+                        "flow check (two ships and the cone with the water flowing round them), the bow check "
                         "(the h = 1 m, 2 m/s ship with other bows) and the ship's resolution check (that ship with "
-                        "elements of 4h and h); and the heave check (the two 2 m/s ships and the "
-                        "cone without the sheet's heave added mass and with the open water's value of it); and the "
-                        "crushing check (every ship and the cone, crushing at the structure)")
+                        "elements of 4h and h, the h = 0.5 m one with 4h); and the heave check (the two 2 m/s ships "
+                        "and the cone without the sheet's heave added mass and with the open water's value of it); "
+                        "and the crushing check (every ship and the cone, crushing at the structure)")
     sub.add_parser("table")
     args = ap.parse_args(argv)
     if args.command == "run":
@@ -274,8 +276,8 @@ def main(argv=None) -> None:
         write_table(OUT, ROOT.parent / "docs" / "validation.md", THICKNESS, SPEED, cone_case()["name"],
                     [cone_case(d, heave=False)["name"] for d in CONE_ELEMENTS], check_pairs(),
                     [ship_case(1.0, 2.0, heave=False)["name"]] + [bow_case(k)["name"] for k in BOW_CHECK],
-                    [[ship_case(1.0, 2.0, element_m=d)["name"] + suffix for d in SHIP_ELEMENTS]
-                     for suffix in ("", "_crush")], crushing_groups())
+                    [[ship_case(h, v, element_m=d)["name"] + suffix for d in sizes]
+                     for (h, v), sizes in SHIP_ELEMENTS.items() for suffix in ("", "_crush")], crushing_groups())
 
 
 if __name__ == "__main__":
