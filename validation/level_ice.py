@@ -17,13 +17,12 @@ contact modulus (0.5 GPa); the flow check: the ships at h = 1 and 0.8 m, 2 m/s, 
 flowing round the structure (hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with
 45 deg of flare, and with U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution
 check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core), and the
-h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main
-runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value
-(sheet_heave_surface = "ice");
---all repeats the two 2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater);
-the other checks, the cone's other element sizes among them, run without it, each against its case without it
-(named ..._noheave). The crushing check (with --all, or alone with --only crushing and the cases it is checked
-against, about 3 h on 2 cores): every ship of the main set and the cone with crushing at the structure at the ice's
+h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main runs have the sheet's heave added mass
+(hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface = "ice"); --all repeats the two
+2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater); the other checks,
+the cone's other element sizes among them, run without it, each against its case without it (named ..._noheave).
+The crushing check (with --all, or alone with --only crushing and the cases it is checked against, about 3 h on
+2 cores): every ship of the main set and the cone with crushing at the structure at the ice's
 compressive strength, constant (..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
 
 from __future__ import annotations
@@ -54,7 +53,7 @@ HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10, "sheet_heave_added_mass": Tr
 HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
 #: the ship's resolution check (only with --all): (h, v) -> the element sizes [m], the case's (2h) first: the
 #: h = 1 m, 2 m/s ship with elements of 4h and h (about 1 min and 1 h on one core), and the h = 0.5 m, 2 m/s ship
-#: with elements of 4h (its jam, with the 1 m elements of h = 1 m, 2 m/s at h)
+#: with elements of 4h (whether its shoulder jam comes with its 1 m elements)
 SHIP_ELEMENTS = {(1.0, 2.0): (2.0, 4.0, 1.0), (0.5, 2.0): (1.0, 2.0)}
 #: the modulus check (only with --all): the ship at h = 1 m, 2 m/s and the cone, their sheets at sea ice's 5 GPa
 STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)

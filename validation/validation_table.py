@@ -135,6 +135,7 @@ class ConeLoads:
     elements: int
     element_m: float
     broken: IceBreaking  # the bonds broken and the pieces freed from the sheet in the window
+    lateral: float  # the mean load along y (across a ship's heading)
 
 
 #: the averaging time of the slower peak [s]
@@ -158,7 +159,8 @@ def cone_loads(ds, sc, end_s: float | None = None) -> ConeLoads:
     slow = float(np.convolve(load[w], np.full(run, 1.0 / run), "valid").max())
     return ConeLoads(res.start_s, end, stats.mean, stats.std, stats.max, dt, slow, cycle[1]["peak_heights"], period,
                      drift * period, int(ds.sizes["floe"]), float(ds["diameter"].values.mean()),
-                     ice_breaking(ds, 0, start_s=res.start_s, end_s=end))
+                     ice_breaking(ds, 0, start_s=res.start_s, end_s=end),
+                     float(ds["structure_force"].values[w, 0, 1].mean()))
 
 
 def piece_cell(b: IceBreaking) -> str:
@@ -370,12 +372,10 @@ def _resolution_row(ds, end_s: float) -> str:
     sc = _scenario(ds)
     c = cone_loads(ds, sc, end_s)  # the load along the heading
     lq = _pick(_estimates(ds, sc), "Lindqvist")
-    window = (ds["time"].values >= c.start_s) & (ds["time"].values <= c.end_s)
-    lateral = float(ds["structure_force"].values[window, 0, 1].mean())
     p = ice_placement(ds, c.start_s)
     return (f"| {sc.ice.thickness_m:g} | {c.element_m:g} ({contact_kind(sc)}) | {c.elements} | "
             f"{c.mean / 1e3:.0f} ± {c.std / 1e3:.0f} | {c.mean / lq.value_N:.2f} | "
-            f"{c.mean / lindqvist_breaking(lq):.2f} | {lateral / 1e3:.0f} | "
+            f"{c.mean / lindqvist_breaking(lq):.2f} | {c.lateral / 1e3:.0f} | "
             f"{bottom_load(ds, sc, c.start_s)[0] / 1e3:.0f} | {c.broken.bonds_per_m:.1f} | {piece_cell(c.broken)} | "
             f"{100 * p.under_bow:.0f} / {100 * p.afloat_beside:.0f} / {100 * p.submerged_outside:.0f} | "
             f"{100 * p.below_half_draft:.1f} | {p.deepest_m:.1f} |")
@@ -406,12 +406,10 @@ def _crushing_row(name: str, ds, end_s: float) -> str:
     c = cone_loads(ds, sc, end_s)
     est = _estimates(ds, sc)
     formula = _pick(est, "Lindqvist") or _pick(est, "Croasdale")
-    window = (ds["time"].values >= c.start_s) & (ds["time"].values <= c.end_s)
-    lateral = float(ds["structure_force"].values[window, 0, 1].mean())
     return (f"| {name} ({c.start_s:g}-{c.end_s:g} s) | {contact_kind(sc)} | {c.mean / 1e3:.1f} | "
             f"{c.max / 1e3:.1f} ({1e3 * c.max_sample_s:.0f} ms) | {c.max_slow / 1e3:.1f} | "
             f"{c.breaking.mean() / 1e3:.1f} ({len(c.breaking)}) | {formula.method}: {formula.value_N / 1e3:.1f} | "
-            f"{c.mean / formula.value_N:.2f} | {c.breaking.mean() / formula.value_N:.2f} | {lateral / 1e3:.0f} | "
+            f"{c.mean / formula.value_N:.2f} | {c.breaking.mean() / formula.value_N:.2f} | {c.lateral / 1e3:.0f} | "
             f"{c.period_s:.2f} | {piece_cell(c.broken)} |")
 
 
