@@ -10,20 +10,20 @@ thickness h = 0.5, 0.8, 1.0 m with elements of 2h; speeds
 1, 2, 3 m/s; each run covers 65 m of travel and the resistance is the mean over the last 20 m (a 190 m
 run at h = 1 m, 2 m/s levels off after 50 m: the broken ice reaches the bow shoulders, and none stays
 under the flat bottom). h = 0.5 m at 1 m/s (about 70 min on one core) runs only with --all.
-Cone: 4 m at the waterline, 60 deg, in a sheet 0.3 m thick (elements 0.6 m), 17.4 m x 20 m, driven at
-0.5 m/s by its held rear and side edges for 30 s. --all adds the cone with 1.2 and 0.3 m elements; the
-modulus check: the h = 1 m, 2 m/s ship and the cone with their sheets' bonds at sea ice's 5 GPa instead of the
-contact modulus (0.5 GPa); the flow check: the ships at h = 1 and 0.8 m, 2 m/s, and the cone, with the water
-flowing round the structure (hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with
-45 deg of flare, and with U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution
-check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core), and the
-h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main runs have the sheet's heave added mass
-(hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface = "ice"); --all repeats the two
-2 m/s ships of the flow check and the cone with the open water's value (named ..._openwater); the other checks,
-the cone's other element sizes among them, run without it, each against its case without it (named ..._noheave).
-The crushing check (with --all, or alone with --only crushing and the cases it is checked against, about 3 h on
-2 cores): every ship of the main set and the cone with crushing at the structure at the ice's
-compressive strength, constant (..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
+Cone: 4 m at the waterline, 60 deg, in a sheet 0.3 m thick (elements 0.6 m), 17.4 m x 20 m, driven at 0.5 m/s by its
+held rear and side edges for 30 s. --all adds the cone with 1.2 and 0.3 m elements; the modulus check: the h = 1 m,
+2 m/s ship and the cone with their sheets' bonds at sea ice's 5 GPa instead of the contact modulus (0.5 GPa); the
+flow check: the ships at h = 1 and 0.8 m, 2 m/s, and the cone, with the water flowing round the structure
+(hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with 45 deg of flare, and with
+U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution check: the h = 1 m, 2 m/s
+ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core), the h = 1 m, 3 m/s ship with elements
+of h, and the h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main runs have the sheet's heave added mass
+(hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface = "ice"); --all repeats the two 2 m/s
+ships of the flow check and the cone with the open water's value (named ..._openwater); the other checks, the cone's
+other element sizes among them, run without it, each against its case without it (named ..._noheave). The crushing
+check (with --all, or alone with --only crushing and the cases it is checked against, about 3 h on 2 cores): every
+ship of the main set and the cone with crushing at the structure at the ice's compressive strength, constant
+(..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
 
 from __future__ import annotations
 
@@ -52,9 +52,10 @@ HYDRO = {"rings": 2, "rim_rings": 1, "sectors": 10, "sheet_heave_added_mass": Tr
 #: the default hull's half beam [m] and the sheet's modulus (the default contact modulus) [Pa]
 HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
 #: the ship's resolution check (only with --all): (h, v) -> the element sizes [m], the case's (2h) first: the
-#: h = 1 m, 2 m/s ship with elements of 4h and h (about 1 min and 1 h on one core), and the h = 0.5 m, 2 m/s ship
-#: with elements of 4h (whether its shoulder jam comes with its 1 m elements)
-SHIP_ELEMENTS = {(1.0, 2.0): (2.0, 4.0, 1.0), (0.5, 2.0): (1.0, 2.0)}
+#: h = 1 m, 2 m/s ship with elements of 4h and h (about 1 min and 1 h on one core), the h = 1 m, 3 m/s ship with
+#: elements of h, and the h = 0.5 m, 2 m/s ship with elements of 4h (whether its shoulder jam comes with its 1 m
+#: elements)
+SHIP_ELEMENTS = {(1.0, 2.0): (2.0, 4.0, 1.0), (1.0, 3.0): (2.0, 1.0), (0.5, 2.0): (1.0, 2.0)}
 #: the modulus check (only with --all): the ship at h = 1 m, 2 m/s and the cone, their sheets at sea ice's 5 GPa
 STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)
 #: the flow check (only with --all): these ships (h, v) and the cone with the water flowing round the structure
@@ -262,9 +263,9 @@ def main(argv=None) -> None:
                         "the modulus check (the h = 1 m, 2 m/s ship and the cone with their sheets at 5 GPa), the "
                         "flow check (two ships and the cone with the water flowing round them), the bow check "
                         "(the h = 1 m, 2 m/s ship with other bows) and the ship's resolution check (that ship with "
-                        "elements of 4h and h, the h = 0.5 m one with 4h); and the heave check (the two 2 m/s ships "
-                        "and the cone without the sheet's heave added mass and with the open water's value of it); "
-                        "and the crushing check (every ship and the cone, crushing at the structure)")
+                        "elements of 4h and h, at 3 m/s with h, the h = 0.5 m one with 4h); and the heave check (the "
+                        "two 2 m/s ships and the cone without the sheet's heave added mass and with the open water's "
+                        "value of it); and the crushing check (every ship and the cone, crushing at the structure)")
     sub.add_parser("table")
     args = ap.parse_args(argv)
     if args.command == "run":

@@ -360,12 +360,12 @@ def ship_resolution_rows(out: Path, groups) -> list[str]:
     """groups: the same ship with the sheet in elements of other sizes (the case first), elastic and with crushing;
     each group over its common window: the resistance against Lindqvist, what broke and where the broken ice
     went."""
-    rows = ["| h [m] | elements [m] (ice-structure contact) | elements | DEM resistance [kN] (mean ± std) | "
+    rows = ["| h [m] | v [m/s] | elements [m] (ice-structure contact) | elements | DEM resistance [kN] (mean ± std) | "
             "DEM/Lindqvist | DEM/Lindqvist's breaking terms | mean lateral load [kN] | ice load on the flat bottom "
             "[kN] | bonds broken per metre of travel | pieces freed from the sheet (single elements), larger ones "
             "median length x width [m] | under the bow / afloat beside it / under the sheet [%] | deeper than half "
-            "the draft [%] | deepest [m] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    return rows + group_rows(out, groups, lambda name, ds, end: _resolution_row(ds, end), "run --all", 13)
+            "the draft [%] | deepest [m] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    return rows + group_rows(out, groups, lambda name, ds, end: _resolution_row(ds, end), "run --all", 14)
 
 
 def _resolution_row(ds, end_s: float) -> str:
@@ -373,7 +373,8 @@ def _resolution_row(ds, end_s: float) -> str:
     c = cone_loads(ds, sc, end_s)  # the load along the heading
     lq = _pick(_estimates(ds, sc), "Lindqvist")
     p = ice_placement(ds, c.start_s)
-    return (f"| {sc.ice.thickness_m:g} | {c.element_m:g} ({contact_kind(sc)}) | {c.elements} | "
+    return (f"| {sc.ice.thickness_m:g} | {sc.structures[0].motion.speed_m_s:g} | {c.element_m:g} "
+            f"({contact_kind(sc)}) | {c.elements} | "
             f"{c.mean / 1e3:.0f} ± {c.std / 1e3:.0f} | {c.mean / lq.value_N:.2f} | "
             f"{c.mean / lindqvist_breaking(lq):.2f} | {c.lateral / 1e3:.0f} | "
             f"{bottom_load(ds, sc, c.start_s)[0] / 1e3:.0f} | {c.broken.bonds_per_m:.1f} | {piece_cell(c.broken)} | "
@@ -450,9 +451,9 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
             "### The hull's bow", "", "The ship at h = 1 m, 2 m/s; the same sheet, speed and window.", "",
             *bow_rows(out, bow_runs), "",
             "### The icebreaker with other element sizes", "",
-            "The ship at h = 1 m, 2 m/s with the sheet in elements of 2h (the case), 4h and h, and at h = 0.5 m, "
-            "2 m/s with elements of 2h and 4h; elastic and with crushing at the structure (2 MPa, constant); each "
-            "group over its common window.",
+            "The ship at h = 1 m, 2 m/s with the sheet in elements of 2h (the case), 4h and h, at h = 1 m, 3 m/s "
+            "with 2h and h, and at h = 0.5 m, 2 m/s with 2h and 4h; elastic and with crushing at the structure "
+            "(2 MPa, constant); each group over its common window.",
             "", *ship_resolution_rows(out, ship_runs), "",
             "### The icebreaker with crushing at the structure", "",
             "The ships of the first table with crushing at the ice-structure contact at the ice's compressive "
