@@ -51,8 +51,7 @@ def ice_placement(ds, start_s: float) -> IcePlacement:
     for f in frames:
         shift = ship[f] - ship[0]
         x, cluster = positions[f], clusters[f]
-        ids, sizes = np.unique(cluster, return_counts=True)
-        sheet = cluster == ids[np.argmax(sizes)]
+        sheet = cluster == np.argmax(np.bincount(cluster))  # the largest cluster, as ilss.analysis.breaking takes it
         xi = x[:, 0] - (stem0 + shift[0])
         fore = (xi > -FORE_M) & (xi <= 0.0)
         b = half_width(section, x[:, 0] - shift[0])
