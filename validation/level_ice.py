@@ -14,13 +14,15 @@ Cone: 4 m at the waterline, 60 deg, in a sheet 0.3 m thick (elements 0.6 m), 17.
 held rear and side edges for 30 s. --all adds the cone with 1.2 and 0.3 m elements; the modulus check: the h = 1 m,
 2 m/s ship and the cone with their sheets' bonds at sea ice's 5 GPa instead of the contact modulus (0.5 GPa); the
 flow check: the ships at h = 1 and 0.8 m, 2 m/s, and the cone, with the water flowing round the structure
-(hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with 45 deg of flare, and with
-U-shaped sections below the flare (keel_entrance_angle_deg = 65); the ship's resolution check: the h = 1 m, 2 m/s
-ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one core), the h = 1 m, 3 m/s ship with elements
-of h, and the h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main runs have the sheet's heave added mass
-(hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface = "ice"); --all repeats the two 2 m/s
-ships of the flow check and the cone with the open water's value (named ..._openwater); the other checks, the cone's
-other element sizes among them, run without it, each against its case without it (named ..._noheave). The crushing
+(hydro.structure_flow); and the bow check: the h = 1 m, 2 m/s ship with no flare, with 45 deg of flare, with
+U-shaped sections below the flare (keel_entrance_angle_deg = 65), and with its stem raked at 20 and 35 deg; the
+ship's resolution check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter about 1 h on one
+core), the h = 1 m, 3 m/s ship with elements of h, and the h = 0.5 m, 2 m/s ship with elements of 4h (2 m). The main
+runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value (sheet_heave_surface
+= "ice"); --all repeats the two 2 m/s ships of the flow check and the cone with the open water's value (named
+..._openwater); the other checks, the cone's other element sizes among them, run without it, each against its case
+without it (named ..._noheave). The damping check (with --all): the h = 1 m, 2 m/s ship and the cone with their
+bonds' damping ratio at 0.5 and 1 (..._bd<zeta>), with the heave added mass, against the main runs. The crushing
 check (with --all, or alone with --only crushing and the cases it is checked against, about 3 h on 2 cores): every
 ship of the main set and the cone with crushing at the structure at the ice's compressive strength, constant
 (..._crush) and, for the cone, falling as A^-0.5 (..._crush_pa)."""
@@ -54,14 +56,20 @@ HALF_BEAM_M, MODULUS_PA = 11.3, 5e8
 #: the ship's resolution check (only with --all): (h, v) -> the element sizes [m], the case's (2h) first: the
 #: h = 1 m, 2 m/s ship with elements of 4h and h (about 1 min and 1 h on one core), the h = 1 m, 3 m/s ship with
 #: elements of h, and the h = 0.5 m, 2 m/s ship with elements of 4h (whether its shoulder jam comes with its 1 m
-#: elements)
+#: elements). Elements of h are the finest a sheet of dilated disks can have: at d = h each is a sphere.
 SHIP_ELEMENTS = {(1.0, 2.0): (2.0, 4.0, 1.0), (1.0, 3.0): (2.0, 1.0), (0.5, 2.0): (1.0, 2.0)}
 #: the modulus check (only with --all): the ship at h = 1 m, 2 m/s and the cone, their sheets at sea ice's 5 GPa
 STIFF_PA, STIFF_SHIP = 5e9, (1.0, 2.0)
 #: the flow check (only with --all): these ships (h, v) and the cone with the water flowing round the structure
 FLOW_SHIPS = ((1.0, 2.0), (0.8, 2.0))
 #: the bow check (only with --all): the h = 1 m, 2 m/s ship with its hull's bow changed (name suffix: shape keys)
-BOW_CHECK = {"flare0": {"flare_deg": 0.0}, "flare45": {"flare_deg": 45.0}, "keel65": {"keel_entrance_angle_deg": 65.0}}
+BOW_CHECK = {"flare0": {"flare_deg": 0.0}, "flare45": {"flare_deg": 45.0}, "keel65": {"keel_entrance_angle_deg": 65.0},
+             "stem20": {"stem_angle_deg": 20.0}, "stem35": {"stem_angle_deg": 35.0}}
+#: the damping check (only with --all): the h = 1 m, 2 m/s ship and the cone, with the heave added mass like the main
+#: runs they are checked against, with their bonds' damping ratio at these values instead of the default 0.1 (name
+#: suffix _bd<zeta>): whether the sheet breaks into single elements because the energy a failing bond releases is
+#: not dissipated
+BOND_DAMPING = (0.5, 1.0)
 #: the crushing check (with --all or --only crushing): the main set's ships and the cone with crushing at the
 #: structure, the pressure at 1 m^2 the ice's compressive strength (2 MPa); CRUSHING: name suffix -> pressure-area
 #: exponent (the ships take "crush" only)
@@ -108,6 +116,13 @@ def crushing_case(case: dict, law: str) -> dict:
     case["name"] += f"_{law}"
     case["contact"] = {"crushing_pressure_Pa": case["ice"]["material"]["compressive_strength_Pa"],
                        "crushing_area_exponent": CRUSHING[law]}
+    return case
+
+
+def damped_case(case: dict, zeta: float) -> dict:
+    """The case with its bonds' damping ratio at zeta (ice.bonds.damping_ratio), named ..._bd<zeta>."""
+    case["name"] += f"_bd{zeta:g}"
+    case["ice"]["bonds"] = {**case["ice"].get("bonds", {}), "damping_ratio": zeta}
     return case
 
 
@@ -185,13 +200,15 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
                         + [ship_case(h, v, surface="open_water") for h, v in FLOW_SHIPS]
                         + [ship_case(*STIFF_SHIP, STIFF_PA, heave=False)]
                         + [ship_case(h, v, flow=True, heave=False) for h, v in FLOW_SHIPS]
-                        + [bow_case(k) for k in BOW_CHECK] + resolution_ships()})
+                        + [bow_case(k) for k in BOW_CHECK] + resolution_ships()
+                        + [damped_case(ship_case(1.0, 2.0), zeta) for zeta in BOND_DAMPING]})
     if only in (None, "cone"):
         out["cone_h0.3"] = cone_case()
         if everything:
             out.update({c["name"]: c for c in [cone_case(d, heave=False) for d in CONE_ELEMENTS]
                         + [cone_case(0.6, STIFF_PA, heave=False), cone_case(flow=True, heave=False),
-                           cone_case(surface="open_water")]})
+                           cone_case(surface="open_water")]
+                        + [damped_case(cone_case(), zeta) for zeta in BOND_DAMPING]})
     if everything:
         out.update({c["name"]: c for c in crushing_cases() if c["name"].startswith(only or "")})
     return out
@@ -222,6 +239,12 @@ def check_pairs() -> list[tuple[str, str]]:
             + [(ship_case(h, v, heave=False)["name"], ship_case(h, v, flow=True, heave=False)["name"])
                for h, v in FLOW_SHIPS]
             + [(cone, cone_case(flow=True, heave=False)["name"])])
+
+
+def damping_groups() -> list[list[str]]:
+    """[the h = 1 m, 2 m/s ship, the same with each BOND_DAMPING], and the same for the cone."""
+    return [[case()["name"]] + [damped_case(case(), zeta)["name"] for zeta in BOND_DAMPING]
+            for case in (lambda: ship_case(1.0, 2.0), cone_case)]
 
 
 def crushing_groups() -> list[list[str]]:
@@ -277,7 +300,8 @@ def main(argv=None) -> None:
                     [cone_case(d, heave=False)["name"] for d in CONE_ELEMENTS], check_pairs(),
                     [ship_case(1.0, 2.0, heave=False)["name"]] + [bow_case(k)["name"] for k in BOW_CHECK],
                     [[ship_case(h, v, element_m=d)["name"] + suffix for d in sizes]
-                     for (h, v), sizes in SHIP_ELEMENTS.items() for suffix in ("", "_crush")], crushing_groups())
+                     for (h, v), sizes in SHIP_ELEMENTS.items() for suffix in ("", "_crush")], crushing_groups(),
+                    damping_groups())
 
 
 if __name__ == "__main__":

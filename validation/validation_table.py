@@ -11,7 +11,7 @@ import numpy as np
 import xarray as xr
 from scipy.signal import find_peaks
 
-from ice_placement import FORE_M, ice_placement, placement_row
+from ice_placement import FORE_M, depth_along_hull, ice_placement, placement_cells, placement_row
 from ilss.analysis.breaking import IceBreaking, breaking_summary, ice_breaking
 from ilss.analysis.statistics import signal_stats
 from ilss.empirical import Estimate, results_estimates
@@ -58,6 +58,12 @@ def lindqvist_breaking(e: Estimate) -> float:
     return e.value_N - e.components["submersion"] * (1 + 9.4 * e.details["v/sqrt(g L) [-]"])
 
 
+def lindqvist_cells(mean_N: float, lq: Estimate) -> str:
+    """Table cells: Lindqvist's resistance [kN], the DEM's mean resistance mean_N [N] over it and over his breaking
+    terms."""
+    return f"{lq.value_N / 1e3:.0f} | {mean_N / lq.value_N:.2f} | {mean_N / lindqvist_breaking(lq):.2f}"
+
+
 def bottom_load(ds, sc, start_s: float) -> tuple[float, float]:
     """Mean ice normal force on the flat bottom (panels whose outward normal is within 25 deg of straight down) [N],
     and its share of the buoyancy (rho_w - rho_i) g h A_bottom of one layer of ice pressed under all of it [-]."""
@@ -67,6 +73,12 @@ def bottom_load(ds, sc, start_s: float) -> tuple[float, float]:
     layer = ((sc.water.density_kg_m3 - sc.ice.density_kg_m3) * sc.gravity_m_s2 * sc.ice.thickness_m
              * float(ds["panel_area"].values[bottom].sum()))
     return force, force / layer
+
+
+def mean_lateral(ds, window: np.ndarray) -> float:
+    """The mean load on the first structure along y (to port, across a ship's heading) over the samples of
+    window [N]."""
+    return float(ds["structure_force"].values[window, 0, 1].mean())
 
 
 def ship_table(out: Path, thickness, speed, suffix: str = "", how: str = "run --all") -> list[str]:
@@ -92,8 +104,7 @@ def ship_rows(out: Path, thickness, speed, suffix: str = "", how: str = "run --a
                 res = ice_resistance(ds)[0]
                 sc = _scenario(ds)
                 est = _estimates(ds, sc)
-                window = ds["time"].values >= res.start_s
-                lateral = float(ds["structure_force"].values[window, 0, 1].mean())
+                lateral = mean_lateral(ds, ds["time"].values >= res.start_s)
                 bottom, cover = bottom_load(ds, sc, res.start_s)
                 broken = int(ds["broken_bonds"].values[-1])
                 freed = ice_breaking(ds, 0, start_s=res.start_s)
@@ -103,8 +114,7 @@ def ship_rows(out: Path, thickness, speed, suffix: str = "", how: str = "run --a
             flag = ("" if status == "complete" else f" ({status[:40]})") + (
                 f" ({heave})" if heave else "")
             rows.append(f"| {h:g} | {v:g} | {res.mean_N / 1e3:.0f} ± {res.std_N / 1e3:.0f}{flag} | "
-                        f"{lq.value_N / 1e3:.0f} | {res.mean_N / lq.value_N:.2f} | "
-                        f"{res.mean_N / lindqvist_breaking(lq):.2f} | "
+                        f"{lindqvist_cells(res.mean_N, lq)} | "
                         f"{(res.mean_N + lq.value_N - lindqvist_breaking(lq)) / lq.value_N:.2f} | "
                         f"{rk / 1e3:.0f} | {res.mean_N / rk:.2f} | "
                         f"{lateral / 1e3:.0f} | {bottom / 1e3:.0f} ({100 * cover:.1f} %) | {broken} | "
@@ -159,8 +169,7 @@ def cone_loads(ds, sc, end_s: float | None = None) -> ConeLoads:
     slow = float(np.convolve(load[w], np.full(run, 1.0 / run), "valid").max())
     return ConeLoads(res.start_s, end, stats.mean, stats.std, stats.max, dt, slow, cycle[1]["peak_heights"], period,
                      drift * period, int(ds.sizes["floe"]), float(ds["diameter"].values.mean()),
-                     ice_breaking(ds, 0, start_s=res.start_s, end_s=end),
-                     float(ds["structure_force"].values[w, 0, 1].mean()))
+                     ice_breaking(ds, 0, start_s=res.start_s, end_s=end), mean_lateral(ds, w))
 
 
 def piece_cell(b: IceBreaking) -> str:
@@ -313,12 +322,32 @@ def group_rows(out: Path, groups, row, how: str, columns: int) -> list[str]:
 def bow_rows(out: Path, names) -> list[str]:
     """The same ship with other bows (names: the default hull first): the DEM against Lindqvist, whose psi follows
     from the stem and entrance angles alone, and where on the hull the ice pushes."""
-    rows = ["| hull | flare at mid-bow, measured [deg] | DEM resistance [kN] | Lindqvist [kN] | DEM/Lindqvist | "
+    rows = ["| hull | stem angle / flare at mid-bow, measured [deg] | share of the bow's ice-facing area (projected on "
+            "the heading) within h of the waterline whose normal points more down than sideways [%] | DEM resistance "
+            "[kN] (mean ± std) | Lindqvist [kN] | DEM/Lindqvist | "
             "DEM/Lindqvist's breaking terms | ice normal force on the bow within 2.25 m of the waterline / below "
             "[kN] | ice load on the flat bottom [kN] | pieces freed from the sheet (single elements), larger ones "
-            "median length x width [m] |", "|---|---|---|---|---|---|---|---|---|"]
+            "median length x width [m] | under the bow / afloat beside it / under the sheet [%] | deeper than half "
+            "the draft [%] | deepest [m] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     return rows + group_rows(out, [[name] for name in names], lambda name, ds, end: _bow_row(ds, name == names[0]),
-                             "run --all", 9)
+                             "run --all", 13)
+
+
+def panel_centroids(ds) -> np.ndarray:
+    """The centroids of the first structure's panels in its frame at t = 0, (P, 3) [m]."""
+    return ds["structure_vertices"].values[ds["structure_triangles"].values.astype(int)].mean(axis=1)
+
+
+def downward_share(ds, depth_m: float) -> float:
+    """Share of the ice-facing area of the panels whose centroid lies within depth_m below the waterline that have
+    an outward normal n pointing more down than sideways, -n_z > |n_y| [-]: the ice those panels meet is pushed
+    down rather than aside. The ice-facing area of a panel is its area a projected on the heading, a n_x (panels with
+    n_x > 0). For a straight stem raked at phi and a waterline of half-angle alpha at it, the bow's normal there
+    points more down than sideways when tan(alpha) > tan(phi)."""
+    n = ds["panel_normal"].values
+    z = panel_centroids(ds)[:, 2]
+    facing = ds["panel_area"].values * n[:, 0] * ((n[:, 0] > 0) & (z > -depth_m) & (z < 0))
+    return float(facing[-n[:, 2] > np.abs(n[:, 1])].sum() / facing.sum())
 
 
 def _bow_row(ds, default: bool) -> str:
@@ -326,12 +355,12 @@ def _bow_row(ds, default: bool) -> str:
     res = ice_resistance(ds)[0]
     lq = _pick(_estimates(ds, sc), "Lindqvist")
     shape = sc.structures[0].shape
-    flare = hull_parameters(shape_mesh(sc.structures[0])).flare_deg
+    hull = hull_parameters(shape_mesh(sc.structures[0]))
     window = ds["time"].values >= res.start_s
     normal = ds["panel_normal_force"].values[window].mean(axis=0)
-    corners = ds["structure_vertices"].values[ds["structure_triangles"].values.astype(int)]
-    z = corners[:, :, 2].mean(axis=1)
-    bow = corners[:, :, 0].mean(axis=1) > 0
+    centroids = panel_centroids(ds)
+    z = centroids[:, 2]
+    bow = centroids[:, 0] > 0
     band = float(normal[bow & (z > -2.25)].sum())
     deep = float(normal[bow & (z <= -2.25)].sum())
     bottom = bottom_load(ds, sc, res.start_s)[0]
@@ -339,11 +368,13 @@ def _bow_row(ds, default: bool) -> str:
     heave = heave_flag(heave_kind(ds))
     keel = shape.keel_entrance_angle_deg
     label = (f"flare_deg = {shape.flare_deg:g}" + (f", keel_entrance_angle_deg = {keel:g}" if keel else "")
+             + (f", stem_angle_deg = {shape.stem_angle_deg:g}"
+                if shape.stem_angle_deg != type(shape).model_fields["stem_angle_deg"].default else "")
              + (" (the default)" if default else "") + (f", {heave}" if heave else ""))
-    return (f"| {label} | {flare:.1f} | {res.mean_N / 1e3:.0f} ± {res.std_N / 1e3:.0f} | "
-            f"{lq.value_N / 1e3:.0f} | {res.mean_N / lq.value_N:.2f} | "
-            f"{res.mean_N / lindqvist_breaking(lq):.2f} | {band / 1e3:.0f} / {deep / 1e3:.0f} | "
-            f"{bottom / 1e3:.0f} | {piece_cell(freed)} |")
+    return (f"| {label} | {hull.stem_angle_deg:.1f} / {hull.flare_deg:.1f} | "
+            f"{100 * downward_share(ds, sc.ice.thickness_m):.0f} | {res.mean_N / 1e3:.0f} ± {res.std_N / 1e3:.0f} | "
+            f"{lindqvist_cells(res.mean_N, lq)} | {band / 1e3:.0f} / {deep / 1e3:.0f} | "
+            f"{bottom / 1e3:.0f} | {piece_cell(freed)} | {placement_cells(ice_placement(ds, res.start_s))} |")
 
 
 def placement_rows(out: Path, names) -> list[str]:
@@ -356,16 +387,35 @@ def placement_rows(out: Path, names) -> list[str]:
         float(ds["thickness"].values[0])), "run --only crushing --all", 8)
 
 
+#: the stretches of the hull behind the stem's waterline in the depth table [m]
+DEPTH_STRETCH_M, DEPTH_STRETCHES = 10.0, 6
+
+
+def depth_rows(out: Path, names) -> list[str]:
+    """How deep the broken ice lies along the hull (validation/ice_placement.py), one row per ship run."""
+    edges = DEPTH_STRETCH_M * np.arange(DEPTH_STRETCHES + 1)
+    rows = ["| run | " + " | ".join(f"{a:g}-{b:g} m" for a, b in zip(edges[:-1], edges[1:])) + " |",
+            "|---|" + "---|" * DEPTH_STRETCHES]
+    return rows + group_rows(out, [[name] for name in names], _depth_row, "run --all", DEPTH_STRETCHES + 1)
+
+
+def _depth_row(name: str, ds, end_s: float) -> str:
+    sc = _scenario(ds)
+    counts = depth_along_hull(ds, ice_resistance(ds)[0].start_s, DEPTH_STRETCH_M, DEPTH_STRETCHES)
+    return (f"| {name} ({sc.ice.level.element_diameter_m:g} m elements, {contact_kind(sc)}) | "
+            + " | ".join(" / ".join(f"{c:.0f}" for c in row) for row in counts) + " |")
+
+
 def ship_resolution_rows(out: Path, groups) -> list[str]:
     """groups: the same ship with the sheet in elements of other sizes (the case first), elastic and with crushing;
     each group over its common window: the resistance against Lindqvist, what broke and where the broken ice
     went."""
     rows = ["| h [m] | v [m/s] | elements [m] (ice-structure contact) | elements | DEM resistance [kN] (mean ± std) | "
-            "DEM/Lindqvist | DEM/Lindqvist's breaking terms | mean lateral load [kN] | ice load on the flat bottom "
-            "[kN] | bonds broken per metre of travel | pieces freed from the sheet (single elements), larger ones "
-            "median length x width [m] | under the bow / afloat beside it / under the sheet [%] | deeper than half "
-            "the draft [%] | deepest [m] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    return rows + group_rows(out, groups, lambda name, ds, end: _resolution_row(ds, end), "run --all", 14)
+            "Lindqvist [kN] | DEM/Lindqvist | DEM/Lindqvist's breaking terms | mean lateral load [kN] | ice load on "
+            "the flat bottom [kN] | bonds broken per metre of travel | pieces freed from the sheet (single elements), "
+            "larger ones median length x width [m] | under the bow / afloat beside it / under the sheet [%] | deeper "
+            "than half the draft [%] | deepest [m] |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    return rows + group_rows(out, groups, lambda name, ds, end: _resolution_row(ds, end), "run --all", 15)
 
 
 def _resolution_row(ds, end_s: float) -> str:
@@ -375,11 +425,9 @@ def _resolution_row(ds, end_s: float) -> str:
     p = ice_placement(ds, c.start_s)
     return (f"| {sc.ice.thickness_m:g} | {sc.structures[0].motion.speed_m_s:g} | {c.element_m:g} "
             f"({contact_kind(sc)}) | {c.elements} | "
-            f"{c.mean / 1e3:.0f} ± {c.std / 1e3:.0f} | {c.mean / lq.value_N:.2f} | "
-            f"{c.mean / lindqvist_breaking(lq):.2f} | {c.lateral / 1e3:.0f} | "
+            f"{c.mean / 1e3:.0f} ± {c.std / 1e3:.0f} | {lindqvist_cells(c.mean, lq)} | {c.lateral / 1e3:.0f} | "
             f"{bottom_load(ds, sc, c.start_s)[0] / 1e3:.0f} | {c.broken.bonds_per_m:.1f} | {piece_cell(c.broken)} | "
-            f"{100 * p.under_bow:.0f} / {100 * p.afloat_beside:.0f} / {100 * p.submerged_outside:.0f} | "
-            f"{100 * p.below_half_draft:.1f} | {p.deepest_m:.1f} |")
+            f"{placement_cells(p)} |")
 
 
 def contact_kind(sc) -> str:
@@ -402,16 +450,42 @@ def crushing_rows(out: Path, groups) -> list[str]:
     return rows + group_rows(out, groups, _crushing_row, "run --only crushing --all", 12)
 
 
+def _formula(ds, sc) -> Estimate:
+    """The formula a run is checked against: Lindqvist for a ship, Croasdale for a cone."""
+    est = _estimates(ds, sc)
+    return _pick(est, "Lindqvist") or _pick(est, "Croasdale")
+
+
+def peak_cells(c: ConeLoads, formula: Estimate) -> str:
+    """Table cells: the mean of the load peaks [kN] (their count), the formula [kN], and the DEM's mean and peaks over
+    it."""
+    return (f"{c.breaking.mean() / 1e3:.1f} ({len(c.breaking)}) | {formula.method}: {formula.value_N / 1e3:.1f} | "
+            f"{c.mean / formula.value_N:.2f} | {c.breaking.mean() / formula.value_N:.2f}")
+
+
 def _crushing_row(name: str, ds, end_s: float) -> str:
     sc = _scenario(ds)
     c = cone_loads(ds, sc, end_s)
-    est = _estimates(ds, sc)
-    formula = _pick(est, "Lindqvist") or _pick(est, "Croasdale")
     return (f"| {name} ({c.start_s:g}-{c.end_s:g} s) | {contact_kind(sc)} | {c.mean / 1e3:.1f} | "
             f"{c.max / 1e3:.1f} ({1e3 * c.max_sample_s:.0f} ms) | {c.max_slow / 1e3:.1f} | "
-            f"{c.breaking.mean() / 1e3:.1f} ({len(c.breaking)}) | {formula.method}: {formula.value_N / 1e3:.1f} | "
-            f"{c.mean / formula.value_N:.2f} | {c.breaking.mean() / formula.value_N:.2f} | {c.lateral / 1e3:.0f} | "
-            f"{c.period_s:.2f} | {piece_cell(c.broken)} |")
+            f"{peak_cells(c, _formula(ds, sc))} | {c.lateral / 1e3:.0f} | {c.period_s:.2f} | {piece_cell(c.broken)} |")
+
+
+def damping_rows(out: Path, groups) -> list[str]:
+    """groups: (a run, the same with its bonds' damping ratio at other values), each group over its common window:
+    the load along the heading (ship) or the drift (cone), its peaks against the formula, and what broke."""
+    rows = ["| case | bonds' damping ratio | mean load [kN] | mean of the peaks above mean + 1 std, 0.5 s apart [kN] | "
+            "formula [kN] | mean/formula | peaks/formula | bonds broken per metre of travel or advance | pieces "
+            "freed from the sheet (single elements), larger ones median length x width [m] |",
+            "|---|---|---|---|---|---|---|---|---|"]
+    return rows + group_rows(out, groups, _damping_row, "run --all", 9)
+
+
+def _damping_row(name: str, ds, end_s: float) -> str:
+    sc = _scenario(ds)
+    c = cone_loads(ds, sc, end_s)
+    return (f"| {name} ({c.start_s:g}-{c.end_s:g} s) | {sc.ice.bonds.damping_ratio:g} | {c.mean / 1e3:.1f} | "
+            f"{peak_cells(c, _formula(ds, sc))} | {c.broken.bonds_per_m:.1f} | {piece_cell(c.broken)} |")
 
 
 def heave_note(out: Path, names) -> str:
@@ -432,11 +506,12 @@ def heave_note(out: Path, names) -> str:
 
 
 def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, check_pairs, bow_runs, ship_runs,
-                crushing_groups) -> None:
+                crushing_groups, damping_groups) -> None:
     """cone_run: the cone case; cone_runs: the cone with its element sizes, all without the heave added mass;
     check_pairs: (run, the same with one thing changed); bow_runs: the h = 1 m, 2 m/s ship, then other bows;
     ship_runs: (a ship, then with other element sizes), elastic and with crushing, for each ship checked;
-    crushing_groups: (run, the same with crushing at the structure, ...)."""
+    crushing_groups: (run, the same with crushing at the structure, ...); damping_groups: (run, the same with other
+    bond damping ratios, ...)."""
     head = target.read_text().split("<!-- results -->")[0] if target.exists() else "# Validation\n\n"
     body = ["<!-- results -->", "", "### Icebreaker in level ice", "", *ship_table(out, thickness, speed), "",
             heave_note(out, [f"ship_h{h:g}_v{v:g}" for h in thickness for v in speed]), "",
@@ -455,6 +530,16 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
             "with 2h and h, and at h = 0.5 m, 2 m/s with 2h and 4h; elastic and with crushing at the structure "
             "(2 MPa, constant); each group over its common window.",
             "", *ship_resolution_rows(out, ship_runs), "",
+            "### How deep the broken ice lies along the hull", "",
+            "The ships at h = 1 m of the table above, and the bow check's default hull and 45 deg flare: the plan "
+            "area of the broken ice [m²] "
+            f"(pi d²/4 per element), a mean over the frames of the steady window, in each {DEPTH_STRETCH_M:g} m of the "
+            "hull behind the stem (validation/ice_placement.py), at any distance from the centre line: near the "
+            "surface (centre above -1.5 h) / submerged to half the draft / deeper (the keel is at 9 m). The hull is "
+            "22.6 m wide; the waterline's "
+            "breadth is 10, 16, 20 and 22 m at 10, 20, 30 and 40 m behind the stem.", "",
+            *depth_rows(out, [name for names in ship_runs for name in names if name.startswith("ship_h1_")]
+                        + [name for name in bow_runs if name.endswith(("_noheave", "_flare45"))]), "",
             "### The icebreaker with crushing at the structure", "",
             "The ships of the first table with crushing at the ice-structure contact at the ice's compressive "
             "strength, 2 MPa, constant (`..._crush`; docs/physics.md §11.4).", "",
@@ -470,6 +555,10 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
             "Each case of the tables above with the elastic contact, as run with its crushing runs (`run --only "
             "crushing` writes it into the main run's folder), then with crushing at the structure (docs/physics.md "
             "§11.4), over the window of the shorter run.", "",
-            *crushing_rows(out, crushing_groups), ""]
+            *crushing_rows(out, crushing_groups), "",
+            "### The bonds' damping", "",
+            "The ship at h = 1 m, 2 m/s and the cone with their bonds' damping ratio (`ice.bonds.damping_ratio`, "
+            "every mode) at the default 0.1 and higher, each group over its common window.", "",
+            *damping_rows(out, damping_groups), ""]
     target.write_text(head + "\n".join(body))
     print(f"wrote {target}")
