@@ -275,9 +275,9 @@ def _check_row(ds, end_s: float | None) -> str:
     modulus = sc.ice.material.youngs_modulus_Pa or sc.contact.youngs_modulus_Pa
     water = ("flowing round the structure" if sc.hydro.structure_flow else "still") + (
         f", under the sheet: heave added mass ({heave_kind(ds)})" if heave_kind(ds) else "")
-    if _pick(est, "Lindqvist") is not None:
+    lq = _pick(est, "Lindqvist")
+    if lq is not None:
         res = ice_resistance(ds)[0]
-        lq = _pick(est, "Lindqvist")
         dem, formula, terms, plate = res.mean_N, lq.value_N, lindqvist_breaking(lq), float("nan")
         freed, what = ice_breaking(ds, 0, start_s=res.start_s), f"ship h = {sc.ice.thickness_m:g} m, " \
             f"{sc.structures[0].motion.speed_m_s:g} m/s: mean resistance against Lindqvist"
