@@ -14,7 +14,6 @@ from ilss.simulation import Simulation
 
 E, NU, H, D = 5e8, 0.3, 0.5, 1.0
 SIGMA_F = 0.5e6
-ROW = math.sqrt(3) / 2 * D  # row spacing of the hexagonal lattice [m]
 
 
 def _dry(extra_ice=None, **top):
@@ -30,10 +29,11 @@ def _dry(extra_ice=None, **top):
     return scenario_from_dict(data)
 
 
-def _strip(length, rows):
-    """A strip of `rows` lattice rows along x, from x = 0 to length."""
-    width = (rows - 1) * ROW + D
-    return Simulation(_dry({"region": {"x_min": 0, "x_max": length, "y_min": 0, "y_max": width}}))
+def _strip(length, rows, d=D):
+    """A strip of `rows` lattice rows along x, from x = 0 to length, of elements d wide."""
+    width = (rows - 1) * math.sqrt(3) / 2 * d + d
+    return Simulation(_dry({"region": {"x_min": 0, "x_max": length, "y_min": 0, "y_max": width},
+                            "level": {"element_diameter_m": d}}))
 
 
 def _load_steps(sim, floes, force, seconds, damping, batch=20):
@@ -114,11 +114,10 @@ def test_undamped_bonded_pair_keeps_its_energy_and_momentum():
 
 
 # -- beams --------------------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def cantilever():
-    """A 5-row strip clamped at x < 1.6 m; the tip elements (last of each row) carry the load."""
+def _cantilever(d):
+    """A 5-row strip of elements d wide clamped at x < 1.6 m; the tip elements (last of each row) carry the load."""
     rows, length = 5, 13.0
-    sim = _strip(length, rows)
+    sim = _strip(length, rows, d)
     x = sim.x[:, 0]
     sim.hold(np.flatnonzero(x < 1.6))
     tip = _row_ends(sim, lambda idx, xs: idx[np.argmax(xs)])
@@ -127,14 +126,19 @@ def cantilever():
     first = _row_ends(sim, lambda idx, xs: idx[np.argmin(np.where(xs >= 1.6, xs, np.inf))])
     clamp = 0.5 * (x[last].mean() + x[first].mean())
     arm = x[tip].mean() - clamp
-    width = rows * ROW
+    width = rows * math.sqrt(3) / 2 * d
     inertia = width * H ** 3 / 12
     mu = sim.m.sum() / length  # mass per length [kg/m]
     omega = 3.516 * math.sqrt(E * inertia / (mu * arm ** 4))  # first bending mode
     return sim, tip, arm, width, inertia, omega, clamp
 
 
-def test_cantilever_deflects_as_euler_bernoulli(cantilever):
+@pytest.fixture(scope="module")
+def cantilever():
+    return _cantilever(D)
+
+
+def _assert_euler_bernoulli(cantilever):
     """Tip load F: delta = F L^3/(3 E I), I = b h^3/12 with b = rows x row spacing; within 10 %."""
     sim, tip, arm, width, inertia, omega, _ = cantilever
     z0 = sim.x[tip, 2].mean()
@@ -142,6 +146,15 @@ def test_cantilever_deflects_as_euler_bernoulli(cantilever):
     assert _load_steps(sim, tip, lambda t: F * min(1.0, t / 0.5), 3.0, 2 * omega) is None
     deflection = z0 - sim.x[tip, 2].mean()
     assert deflection == pytest.approx(F * arm ** 3 / (3 * E * inertia), rel=0.10)
+
+
+def test_cantilever_deflects_as_euler_bernoulli(cantilever):
+    _assert_euler_bernoulli(cantilever)
+
+
+def test_cantilever_of_spheres_deflects_as_euler_bernoulli():
+    """Elements of h are spheres: their bonds bend only because a bonded sphere's orientation is integrated."""
+    _assert_euler_bernoulli(_cantilever(H))
 
 
 def test_cantilever_breaks_at_the_root_at_the_flexural_strength(cantilever):
@@ -170,7 +183,7 @@ def test_three_point_bending_breaks_at_the_flexural_strength():
     sim.hold(supports, translation=True, rotation=False)
     span = x[right[x[right] > length - 0.6 * D]].mean() - x[left[x[left] < 0.6 * D]].mean()
     centre = np.flatnonzero(np.abs(x - length / 2) < 0.3 * D)
-    width = rows * ROW
+    width = rows * math.sqrt(3) / 2 * D
     inertia = width * H ** 3 / 12
     mu = sim.m.sum() / length
     omega = math.pi ** 2 * math.sqrt(E * inertia / (mu * span ** 4))

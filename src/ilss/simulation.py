@@ -105,7 +105,6 @@ class Simulation:
         self.m = floes.density * self.vol
         self.ia, self.id = inertia(self.R, self.r, floes.density)
         self.inv_ia, self.inv_id = 1.0 / self.ia, 1.0 / self.id
-        self.disk = self.R > 0  # orientation integrated for disks only (irrelevant for spheres)
         self.x = floes.x.copy()
         self.v = floes.v.copy()
         self.q = floes.q / np.linalg.norm(floes.q, axis=1)[:, None]
@@ -136,6 +135,10 @@ class Simulation:
         self.bond_pairs = floes.bonds.copy()
         self.bond_width = floes.bond_width.copy()
         self.bonds = None
+        # orientation integrated for disks and for bonded elements: a loose sphere's does not enter its dynamics,
+        # but a bond's attach points and relative rotation are fixed in its elements' frames
+        self.disk = self.R > 0
+        self.disk[self.bond_pairs.ravel()] = True
         if len(self.bond_pairs):
             b = sc.ice.bonds
             law = bond_law(ice_properties(sc), b.friction_angle_deg, b.damping_ratio, b.breakable)

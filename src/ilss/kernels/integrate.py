@@ -70,8 +70,8 @@ def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, inv_a, inv_d,
 
     mobile[i] = (translation, rotation) multiplies the kicks: 0 holds a floe (its v or L stays 0).
 
-    The orientation is integrated only where disk[i] (R > 0): a sphere's orientation does not
-    enter its dynamics, so spheres keep their initial quaternion (their spin w is integrated).
+    The orientation is integrated only where disk[i] (R > 0, or bonded): a loose sphere's orientation does not
+    enter its dynamics, so it keeps its initial quaternion (its spin w is integrated).
     Then force and torque are reset to gravity alone (F = -m g e_z, T = 0) for the next force pass.
     Returns the largest displacement since x_ref (minimum image) [m], for the neighbour list.
     """
