@@ -24,9 +24,10 @@ from .mesh import TriMesh
 from .scenario import parse_scenario
 from .structures import Body
 
-#: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates)
+#: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates; "disk", which
+#: elements turn, follows from R and the bonds, so a checkpoint of an older build resumes with this build's rule)
 _DERIVED = {"scenario", "floes", "structures", "reporters", "timestep", "tables", "wave_dir", "threads", "bonds",
-            "applied_force"}
+            "applied_force", "disk"}
 _SCALARS = (bool, int, float, np.integer, np.floating, np.bool_)
 
 
