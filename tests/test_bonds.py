@@ -16,6 +16,11 @@ E, NU, H, D = 5e8, 0.3, 0.5, 1.0
 SIGMA_F = 0.5e6
 
 
+def _row(d):
+    """Row spacing of the hexagonal lattice of elements d wide [m]."""
+    return math.sqrt(3) / 2 * d
+
+
 def _dry(extra_ice=None, **top):
     """A scenario without gravity or water, in a non-periodic box."""
     ice = {"field": "level", "thickness_m": H, "level": {"element_diameter_m": D},
@@ -31,7 +36,7 @@ def _dry(extra_ice=None, **top):
 
 def _strip(length, rows, d=D):
     """A strip of `rows` lattice rows along x, from x = 0 to length, of elements d wide."""
-    width = (rows - 1) * math.sqrt(3) / 2 * d + d
+    width = (rows - 1) * _row(d) + d
     return Simulation(_dry({"region": {"x_min": 0, "x_max": length, "y_min": 0, "y_max": width},
                             "level": {"element_diameter_m": d}}))
 
@@ -126,7 +131,7 @@ def _cantilever(d):
     first = _row_ends(sim, lambda idx, xs: idx[np.argmin(np.where(xs >= 1.6, xs, np.inf))])
     clamp = 0.5 * (x[last].mean() + x[first].mean())
     arm = x[tip].mean() - clamp
-    width = rows * math.sqrt(3) / 2 * d
+    width = rows * _row(d)
     inertia = width * H ** 3 / 12
     mu = sim.m.sum() / length  # mass per length [kg/m]
     omega = 3.516 * math.sqrt(E * inertia / (mu * arm ** 4))  # first bending mode
@@ -183,7 +188,7 @@ def test_three_point_bending_breaks_at_the_flexural_strength():
     sim.hold(supports, translation=True, rotation=False)
     span = x[right[x[right] > length - 0.6 * D]].mean() - x[left[x[left] < 0.6 * D]].mean()
     centre = np.flatnonzero(np.abs(x - length / 2) < 0.3 * D)
-    width = rows * math.sqrt(3) / 2 * D
+    width = rows * _row(D)
     inertia = width * H ** 3 / 12
     mu = sim.m.sum() / length
     omega = math.pi ** 2 * math.sqrt(E * inertia / (mu * span ** 4))
