@@ -55,6 +55,12 @@ def _load_steps(sim, floes, force, seconds, damping, batch=20):
     return None
 
 
+def _to_failure(s):
+    """The load to failure as a fraction of the expected one, s seconds after it starts: up to 0.7 over the first
+    second (no step, so no dynamic overshoot), then 0.1 more per second [-]."""
+    return 0.7 * min(1.0, s) + 0.1 * max(0.0, s - 1.0)
+
+
 def _row_ends(sim, pick):
     """Per lattice row (same y), the index chosen by pick(indices, x) -> index."""
     y = np.round(sim.x[:, 1], 6)
@@ -167,7 +173,7 @@ def test_cantilever_breaks_at_the_root_at_the_flexural_strength(cantilever):
     sim, tip, arm, width, inertia, omega, clamp = cantilever
     expected = SIGMA_F * width * H ** 2 / (6 * arm)
     t0 = sim.time
-    load = _load_steps(sim, tip, lambda t: expected * (0.7 + 0.1 * (t - t0)), 7.0, omega)
+    load = _load_steps(sim, tip, lambda t: expected * _to_failure(t - t0), 8.0, omega)
     assert load is not None, "the beam did not break at 1.4 times the expected load"
     assert 6 * load * arm / (width * H ** 2) == pytest.approx(SIGMA_F, rel=0.15)
     b = np.flatnonzero(sim.bonds.intact == 0)
@@ -198,24 +204,25 @@ def test_three_point_bending_breaks_at_the_flexural_strength():
     assert z0 - sim.x[centre, 2].mean() == pytest.approx(F * span ** 3 / (48 * E * inertia), rel=0.15)
     expected = 2 * SIGMA_F * width * H ** 2 / (3 * span)
     t0 = sim.time
-    load = _load_steps(sim, centre, lambda t: expected * (0.7 + 0.1 * (t - t0)), 7.0, omega)
+    load = _load_steps(sim, centre, lambda t: expected * _to_failure(t - t0), 8.0, omega)
     assert load is not None
     assert 3 * load * span / (2 * width * H ** 2) == pytest.approx(SIGMA_F, rel=0.15)
 
 
 # -- a floating sheet ---------------------------------------------------------------------------------------
-def test_sheet_at_rest_floats_at_its_draft_and_keeps_its_bonds():
-    """A 12 m x 10 m sheet in calm water, 10 s: every element at the analytic draft of a lone disk
-    (within 1 % of h) and no bond broken."""
+@pytest.mark.parametrize("cells", [True, False])
+def test_sheet_at_rest_floats_at_its_draft_and_keeps_its_bonds(cells):
+    """A 12 m x 10 m sheet in calm water, 10 s: every element at the analytic draft (within 1 % of h), that of
+    solid ice, rho_i/rho_w h, when the elements carry their cells, else that of a lone disk; no bond broken."""
     sc = scenario_from_dict({
         "domain": {"x_min": 0, "x_max": 30, "y_min": 0, "y_max": 30, "periodic_x": False, "periodic_y": False},
-        "ice": {"field": "level", "thickness_m": H, "level": {"element_diameter_m": D},
+        "ice": {"field": "level", "thickness_m": H, "level": {"element_diameter_m": D, "ice_per_cell": cells},
                 "region": {"x_min": 5, "x_max": 17, "y_min": 5, "y_max": 15}},
         "time": {"duration_s": 10.0}})
     sim = Simulation(sc)
     sim.run()
     r = H / 2
-    draft = floating_draft(D / 2 - r, r, 920.0, 1025.0)
+    draft = 920.0 / 1025.0 * H if cells else floating_draft(D / 2 - r, r, 920.0, 1025.0)
     bottom = sim.x[:, 2] - r
     assert np.all(np.abs(bottom + draft) < 0.01 * H)
     assert sim.bonds.broken_total == 0
@@ -244,6 +251,24 @@ def test_irregular_sheet_does_not_overlap_and_is_well_connected():
     assert sim.max_overlap_fraction == 0.0
     assert 2 * sim.bonds.n / sim.n > 4.5
     assert sim.bonds.clusters(sim.n)[0] < 0.02 * sim.n
+
+
+@pytest.mark.parametrize("lattice", ["hexagonal", "irregular"])
+def test_elements_carry_their_cells_so_the_sheet_weighs_as_solid_ice(lattice):
+    """Each element carries its share of the plane, (pi d^2/4)/c with c the disks' area coverage: on the lattice
+    (sqrt 3/2) d^2, and on the packing the cells add up to the region; mass rho_i h A_cell, moments of inertia in
+    proportion. Without ice_per_cell, the dilated disk's own volume (0.73 h per cell at d = 2h)."""
+    region = {"x_min": 0, "x_max": 20, "y_min": 0, "y_max": 12}
+    cells = Simulation(_dry({"region": region, "level": {"element_diameter_m": D, "lattice": lattice}}))
+    own = Simulation(_dry({"region": region, "level": {"element_diameter_m": D, "lattice": lattice,
+                                                       "ice_per_cell": False}}))
+    if lattice == "hexagonal":
+        assert cells.m == pytest.approx(np.full(cells.n, 920.0 * H * _row(D) * D), rel=1e-12)
+        assert own.m.sum() / cells.m.sum() == pytest.approx(0.734, abs=0.001)
+    else:
+        assert cells.m.sum() == pytest.approx(920.0 * H * 20 * 12, rel=1e-12)
+    assert cells.ia / own.ia == pytest.approx(cells.m / own.m, rel=1e-12)
+    assert cells.id / own.id == pytest.approx(cells.m / own.m, rel=1e-12)
 
 
 def test_bonded_floes_are_separate_irregular_clusters():
@@ -437,17 +462,20 @@ def _heave_period(sim, seconds):
 def test_heave_of_a_sheet_carries_the_water_under_it():
     """A rigid heave of a bonded sheet moves the water under it: each element carries m_az = rho_w A L_a, with
     L_a = 8/(3 pi) a for a floe of radius a = sqrt(A_floe/pi) smaller than l (a rigid disk in a rigid lid,
-    8/3 rho_w a^3). The buoyancy is the same, so the period grows by sqrt(1 + rho_w L_a/(rho_i h)) (2.4264 for
-    these 33 elements, L_a = 2.19 m; measured 2.4264) to within 2 %; and L_a follows each floe's area when a crack
-    splits the sheet, with half the length (4/(3 pi) a) in open water."""
+    8/3 rho_w a^3). The buoyancy is the same, so the period grows by sqrt(1 + rho_w L_a/(rho_i h)) (2.5893 for
+    these 33 elements with their cells' area, L_a = 2.56 m; measured 2.5893) to within 2 %; and L_a follows each
+    floe's area when a crack splits the sheet, with half the length (4/(3 pi) a) in open water."""
     assert scenario_from_dict({}).hydro.sheet_heave_surface == "ice"  # the rigid lid is the default
     without, heaving = _heaving_sheet(False), _heaving_sheet(True)
+    bare = _heave_period(without, 8.0)
+    # without the water's inertia, solid ice's: T = 2 pi sqrt(rho_i h/(rho_w g)) (the elements carry their cells)
+    assert bare == pytest.approx(2 * math.pi * math.sqrt(920 * H / (1025 * 9.81)), rel=0.01)
     plan = heaving.vol / (2 * heaving.r)
     radius = math.sqrt(plan.sum() / math.pi)
-    assert radius < 0.6 * (E * H**3 / (12 * (1 - NU**2) * 1025 * 9.81)) ** 0.25  # a floe smaller than l
+    assert radius < 0.65 * (E * H**3 / (12 * (1 - NU**2) * 1025 * 9.81)) ** 0.25  # a floe smaller than l
     length = 8 / (3 * math.pi) * radius
     assert heaving.heave_length == pytest.approx(np.full(len(plan), length), rel=1e-12)
-    ratio = _heave_period(heaving, 14.0) / _heave_period(without, 8.0)
+    ratio = _heave_period(heaving, 14.0) / bare
     assert ratio == pytest.approx(math.sqrt(1 + 1025 * length / (920 * H)), rel=0.02)
     split = _heaving_sheet(True, [{"start_m": [9.0, 0.0], "end_m": [9.0, 20.0]}], surface="open_water")
     _, labels = split.bonds.clusters(len(split.R))

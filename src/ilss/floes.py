@@ -23,6 +23,15 @@ def volume(R, r):
     return 2 * np.pi * R**2 * r + np.pi**2 * R * r**2 + 4.0 / 3.0 * np.pi * r**3
 
 
+def carried_volume(R, r, cell_area):
+    """Volume of ice a floe stands for [m^3]: V = A_cell 2r where it carries a cell of plan area A_cell > 0
+    (level ice, ``ice.level.ice_per_cell``), else its own volume. ``cell_area`` may be empty (no cells)."""
+    own = volume(R, r)
+    if len(np.atleast_1d(cell_area)) == 0:
+        return own
+    return np.where(cell_area > 0, cell_area * 2 * np.asarray(r, dtype=float), own)
+
+
 def inertia(R, r, density):
     """Principal moments (I_axis about the normal, I_diam about a diameter) [kg m^2].
 
@@ -94,6 +103,8 @@ class FloeSet:
     bond_width: np.ndarray = field(default_factory=lambda: np.zeros(0))
     #: (N,) floes held fixed (no translation, no rotation); empty: none
     fixed: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.bool_))
+    #: (N,) plan area of ice each element carries (level ice: its cell) [m^2]; empty: the floe's own shape
+    cell_area: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @classmethod
     def from_arrays(cls, R, r, density, x, q=None, v=None, w=None) -> FloeSet:
@@ -125,9 +136,11 @@ class FloeSet:
         ends = new_id[self.bonds]
         both = np.all(ends >= 0, axis=1)
         fixed = self.fixed[index] if len(self.fixed) else self.fixed
+        cell_area = self.cell_area[index] if len(self.cell_area) else self.cell_area
         return FloeSet(*(np.ascontiguousarray(getattr(self, f)[index]) for f in ("R", "r", "density", "x", "q", "v",
                                                                                      "w")),
-                       bonds=np.ascontiguousarray(ends[both]), bond_width=self.bond_width[both], fixed=fixed)
+                       bonds=np.ascontiguousarray(ends[both]), bond_width=self.bond_width[both], fixed=fixed,
+                       cell_area=cell_area)
 
     @property
     def fixed_mask(self) -> np.ndarray:
@@ -136,7 +149,7 @@ class FloeSet:
 
     @property
     def mass(self) -> np.ndarray:
-        return self.density * volume(self.R, self.r)
+        return self.density * carried_volume(self.R, self.r, self.cell_area)
 
     @property
     def diameter(self) -> np.ndarray:

@@ -121,35 +121,51 @@ def _region(scenario: Scenario) -> tuple[float, float, float, float]:
             dom.y_min if reg.y_min is None else reg.y_min, dom.y_max if reg.y_max is None else reg.y_max)
 
 
-def _elements(scenario: Scenario, rng, x0, x1, y0, y1) -> tuple[np.ndarray, np.ndarray]:
+def _elements(scenario: Scenario, rng, x0, x1, y0, y1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(centres (N, 2), diameters (N,), cell areas (N,)) of the arrangement filling the region [m, m, m^2].
+
+    The cell of element i is its share of the plane, A_i = (pi d_i^2/4) / c with c the arrangement's area
+    coverage by the disks: sqrt(3)/2 d^2 on the hexagonal lattice (c = pi/(2 sqrt 3)); zero where
+    ``ice.level.ice_per_cell`` is off."""
     lev = scenario.ice.level
     d = lev.element_diameter_m
     if lev.lattice == "hexagonal":
         centres = hexagonal_centres(x0, x1, y0, y1, d)
-        return centres, np.full(len(centres), d)
-    return irregular_centres(rng, x0, x1, y0, y1, d)
+        diameters = np.full(len(centres), d)
+        coverage = math.pi / (2 * math.sqrt(3.0))
+    else:
+        centres, diameters = irregular_centres(rng, x0, x1, y0, y1, d)
+        coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
+    cells = np.pi * diameters ** 2 / 4 / coverage if lev.ice_per_cell else np.zeros(len(centres))
+    return centres, diameters, cells
 
 
-def _floe_set(scenario: Scenario, centres, diameters, pairs, rho, fixed) -> FloeSet:
-    """Elements floating at their draft, in spatial order (bonds and fixed flags renumbered)."""
+def _floe_set(scenario: Scenario, centres, diameters, cells, pairs, rho, fixed) -> FloeSet:
+    """Elements floating at their draft, in spatial order (bonds and fixed flags renumbered).
+
+    Draft: rho_i/rho_w h for elements that carry their cell (buoyancy of an upright cylinder), else the dilated
+    disk's (ilss.floes.floating_draft)."""
     ice = scenario.ice
     order = spatial_order(centres, diameters, float(centres[:, 0].min()), float(centres[:, 1].min()))
     rank = np.empty(len(order), dtype=np.int64)
     rank[order] = np.arange(len(order))
-    centres, diameters, fixed = centres[order], diameters[order], fixed[order]
+    centres, diameters, cells, fixed = centres[order], diameters[order], cells[order], fixed[order]
     pairs = np.sort(rank[pairs], axis=1) if len(pairs) else pairs
     r = ice.thickness_m / 2
     R = np.maximum(diameters / 2 - r, 0.0)
     z = ice.z_m
     if z is None:
-        z = (-floating_draft(float(np.median(R)), r, ice.density_kg_m3, scenario.water.density_kg_m3) + r
-             if scenario.water.enabled else r)
+        rho_i, rho_w = ice.density_kg_m3, scenario.water.density_kg_m3
+        draft = (min(rho_i / rho_w, 1.0) * 2 * r if ice.level.ice_per_cell
+                 else floating_draft(float(np.median(R)), r, rho_i, rho_w))
+        z = r - draft if scenario.water.enabled else r
     x = np.column_stack([centres, np.full(len(R), z)])
     v = np.tile(np.asarray(ice.drift_m_s, dtype=float), (len(R), 1))
     floes = FloeSet.from_arrays(R, r, ice.density_kg_m3, x, v=v)
     floes.bonds = np.ascontiguousarray(pairs, dtype=np.int64)
     floes.bond_width = np.ascontiguousarray(rho, dtype=float)
     floes.fixed = fixed
+    floes.cell_area = np.ascontiguousarray(cells, dtype=float)
     return floes
 
 
@@ -158,12 +174,12 @@ def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
     lev = scenario.ice.level
     x0, x1, y0, y1 = _region(scenario)
     rng = np.random.default_rng(scenario.seed)
-    centres, diameters = _elements(scenario, rng, x0, x1, y0, y1)
+    centres, diameters, cells = _elements(scenario, rng, x0, x1, y0, y1)
     keep = np.ones(len(centres), dtype=bool)
     for ch in lev.channels:
         keep &= ~((centres[:, 0] > ch.x_min) & (centres[:, 0] < ch.x_max) & (centres[:, 1] > ch.y_min)
                   & (centres[:, 1] < ch.y_max))
-    centres, diameters = centres[keep], diameters[keep]
+    centres, diameters, cells = centres[keep], diameters[keep], cells[keep]
     pairs, rho = neighbour_bonds(centres, diameters, lev.lattice)
     for crack in lev.cracks:
         cut = _segments_cross(centres[pairs[:, 0]], centres[pairs[:, 1]], np.array(crack.start_m, float),
@@ -176,7 +192,7 @@ def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
         bound = {"x_min": x0, "x_max": x1, "y_min": y0, "y_max": y1}[side]
         fixed |= np.abs(centres[:, axis] - bound) < 0.5 * diameters + 0.75 * d
     coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
-    return _floe_set(scenario, centres, diameters, pairs, rho, fixed), coverage
+    return _floe_set(scenario, centres, diameters, cells, pairs, rho, fixed), coverage
 
 
 def bonded_floes(scenario: Scenario) -> tuple[FloeSet, float]:
@@ -186,16 +202,16 @@ def bonded_floes(scenario: Scenario) -> tuple[FloeSet, float]:
     rng = np.random.default_rng(scenario.seed)
     size = ice.diameter.mean_m
     seeds = poisson_points(rng, x0 - size, x1 + size, y0 - size, y1 + size, size)
-    centres, diameters = _elements(scenario, rng, x0, x1, y0, y1)
+    centres, diameters, cells = _elements(scenario, rng, x0, x1, y0, y1)
     tree = cKDTree(seeds)
     _, owner = tree.query(centres)
     shrink = min(1.0, math.sqrt(ice.concentration / 0.9069))  # a lattice covers pi/(2 sqrt 3) of the plane
     inner = seeds[owner] + (centres - seeds[owner]) / shrink
     _, owner_inner = tree.query(inner)
     keep = owner_inner == owner
-    centres, diameters, owner = centres[keep], diameters[keep], owner[keep]
+    centres, diameters, cells, owner = centres[keep], diameters[keep], cells[keep], owner[keep]
     pairs, rho = neighbour_bonds(centres, diameters, ice.level.lattice)
     same = owner[pairs[:, 0]] == owner[pairs[:, 1]]
     fixed = np.zeros(len(centres), dtype=bool)
     coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
-    return _floe_set(scenario, centres, diameters, pairs[same], rho[same], fixed), coverage
+    return _floe_set(scenario, centres, diameters, cells, pairs[same], rho[same], fixed), coverage

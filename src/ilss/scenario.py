@@ -159,6 +159,12 @@ class LevelIce(_Section):
         "packing of diameters 0.8 to 1.2 element_diameter_m covering 80 % of the area).")
     element_diameter_m: float = Field(1.0, gt=0, le=50, description="Outer diameter of the bonded disks [m]; at "
                                       "least the thickness.")
+    ice_per_cell: bool = Field(
+        True, description="Each element carries the ice of its cell (the plane divided among the elements: "
+        "pi d^2/4 over the arrangement's area coverage, sqrt(3)/2 d^2 on the hexagonal lattice): its mass is "
+        "rho_i h times that area, and its buoyancy that of an upright cylinder of that area and thickness h, so the "
+        "sheet weighs and floats as solid ice of thickness h. false: the element's own volume (dilated disks hold "
+        "0.82, 0.73 and 0.61 h per unit area with elements of 4h, 2h and h).")
     fixed_edges: list[Literal["x_min", "x_max", "y_min", "y_max"]] = Field(
         default_factory=list, description="Region sides whose outermost elements are held: they keep "
         "ice.drift_m_s (at rest by default: the sheet goes on beyond them; drifting: they drive the sheet).")

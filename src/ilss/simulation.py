@@ -24,7 +24,7 @@ import numba
 import numpy as np
 
 from .bonds import BondSet, bond_law
-from .floes import FloeSet, airy_wave, generate_ice_field, inertia, volume
+from .floes import FloeSet, airy_wave, carried_volume, generate_ice_field, inertia, volume
 from .flow import StructureFlow
 from .kernels import contact, grid, hydro, integrate
 from .kernels import flow as kflow
@@ -101,9 +101,17 @@ class Simulation:
         self.r = floes.r.copy()
         if np.any(self.r <= 0):
             raise ScenarioError("every floe needs a positive thickness (dilation radius r > 0)")
-        self.vol = volume(self.R, self.r)
+        # elements that carry a cell of level ice weigh rho_i A_cell h and float as upright cylinders of that plan
+        # area (hydro_R, no rounded rim); their moments of inertia scale with the mass
+        self.cell_area = (floes.cell_area.copy() if len(floes.cell_area) else np.zeros(n))
+        cell = self.cell_area > 0
+        self.vol = carried_volume(self.R, self.r, self.cell_area)
         self.m = floes.density * self.vol
-        self.ia, self.id = inertia(self.R, self.r, floes.density)
+        ia, id_ = inertia(self.R, self.r, floes.density)
+        scale = self.vol / volume(self.R, self.r)
+        self.ia, self.id = ia * scale, id_ * scale
+        self.hydro_R = np.where(cell, np.sqrt(self.cell_area / np.pi), self.R)
+        self.hydro_rim = ~cell
         self.inv_ia, self.inv_id = 1.0 / self.ia, 1.0 / self.id
         self.x = floes.x.copy()
         self.v = floes.v.copy()
@@ -362,9 +370,9 @@ class Simulation:
             if self.bonds is not None and h.sheet_heave_added_mass and self.bonds.broken_total != self._heave_broken:
                 self._set_heave_length()
             hydro.hydro_forces(
-                self.x, self.q, self.v, self.w, self.R, self.r, self.vol, wat.density_kg_m3, sc.gravity_m_s2,
-                self.water_u, self.water_a, self.time, self.wave_amp, self.wave_k, self.wave_omega, self.wave_dir[0],
-                self.wave_dir[1], wat.depth_m, h.form_drag, h.skin_drag, h.heave_drag, h.drag_moment,
+                self.x, self.q, self.v, self.w, self.hydro_R, self.hydro_rim, self.r, self.vol, wat.density_kg_m3,
+                sc.gravity_m_s2, self.water_u, self.water_a, self.time, self.wave_amp, self.wave_k, self.wave_omega,
+                self.wave_dir[0], self.wave_dir[1], wat.depth_m, h.form_drag, h.skin_drag, h.heave_drag, h.drag_moment,
                 h.added_mass, self.heave_length, core, rim, cs, sn, self.force, self.torque, self.madd, self.madd_z,
                 self.vsub, self.m, self.props)
         c = sc.contact

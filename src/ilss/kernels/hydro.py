@@ -79,20 +79,22 @@ def wave_state(x, y, z, t, amp, k, omega, cdir, sdir, depth):
 
 
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
-def hydro_forces(x, q, v, w, R, r, vol, rho_w, g, water_u, water_a, t, amp, k, omega, cdir, sdir, depth,
+def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp, k, omega, cdir, sdir, depth,
                  cd_form, cd_skin, cd_heave, cd_moment, cm, heave_length, core_edges, rim_edges, cos_s, sin_s,
                  force, torque, added_mass, added_mass_z, vsub_out, mass, props):
     """Add buoyancy, drag and wave inertia to force/torque; write added mass and V_sub.
 
-    Per floe i (centre x, normal n, core radius R, half thickness r):
-    - columns over the core rings (half length r) and rim rings (half length chosen so
-      the column volume equals the exact rim-ring volume); submerged length from the local eta;
+    Per floe i (centre x, normal n, core radius R, half thickness r, outer radius R + r, or R where it has no rim):
+    - columns over the core rings (half length r) and, where rim[i], the rim rings (half length chosen so
+      the column volume equals the exact rim-ring volume); without the rim the floe is an upright cylinder of
+      radius R (level ice carrying its cell); submerged length from the local eta;
       F_b = rho_w g V_sub e_z, tau_b = sum (x_k - x) x dF_k.
     - relative water velocity u_rel = u_water + u_wave(x) - v, u_water the current plus the flow round the
       structures at the floe's centre (water_u, (N, 3)), whose acceleration water_a (N, 3) acts as the waves' does;
-      horizontal: F = 1/2 rho_w (Cd A_form + Cs A_wet) |u_h| u_h, A_form = D d_sub, d_sub = V_sub/A_plan;
+      horizontal: F = 1/2 rho_w (Cd A_form + Cs A_wet) |u_h| u_h, A_form = D d_sub (D the outer diameter),
+      d_sub = V_sub/A_plan;
       vertical: F = 1/2 rho_w Cz A_wet |u_z| u_z; A_plan = V/(2r), A_wet = A_plan min(1, 2 V_sub/V).
-    - drag moment M = -1/2 Cdm rho_w A_wet (R+r)^3 |w| w (the ILSS form made dimensionally a moment).
+    - drag moment M = -1/2 Cdm rho_w A_wet (D/2)^3 |w| w (the ILSS form made dimensionally a moment).
     - wave inertia (Froude-Krylov + added mass): rho_w V_sub (1 + Cm) du_wave/dt horizontally,
       Cm rho_w V_sub dw_wave/dt vertically (the vertical Froude-Krylov force is the buoyancy at eta);
       the flow's: rho_w V_sub (1 + Cm) water_a in all three directions; vertically the heave added mass m_az
@@ -124,10 +126,11 @@ def hydro_forces(x, q, v, w, R, r, vol, rho_w, g, water_u, water_a, t, amp, k, o
         cx, cy, cz = x[i, 0], x[i, 1], x[i, 2]
         Ri = R[i]
         ri = r[i]
+        outer = Ri + ri if rim[i] else Ri
         vs = 0.0
         tx = 0.0
         ty = 0.0
-        nring = core_edges.shape[0] - 1 + rim_edges.shape[0] - 1
+        nring = core_edges.shape[0] - 1 + (rim_edges.shape[0] - 1 if rim[i] else 0)
         # quick exit: the whole floe above every possible water level
         reach = Ri + ri
         if cz - reach > abs(amp) + 1e-12:
@@ -222,7 +225,7 @@ def hydro_forces(x, q, v, w, R, r, vol, rho_w, g, water_u, water_a, t, amp, k, o
         a_plan = vol[i] / (2.0 * ri)
         wet = a_plan * min(1.0, 2.0 * vs / vol[i])
         d_sub = vs / a_plan
-        a_form = 2.0 * (Ri + ri) * d_sub
+        a_form = 2.0 * outer * d_sub
         uh = math.sqrt(ux * ux + uy * uy)
         ch = 0.5 * rho_w * (cd_form * a_form + cd_skin * wet) * uh
         cz_ = 0.5 * rho_w * cd_heave * wet * abs(uz)
@@ -234,7 +237,7 @@ def hydro_forces(x, q, v, w, R, r, vol, rho_w, g, water_u, water_a, t, amp, k, o
         # mass takes the water's vertical acceleration too
         force[i, 2] += cz_ * uz + (cm * rho_w * vs + heave) * az + (inertia + heave) * water_a[i, 2]
         wmag = math.sqrt(w[i, 0] ** 2 + w[i, 1] ** 2 + w[i, 2] ** 2)
-        cmom = 0.5 * cd_moment * rho_w * wet * (Ri + ri) ** 3 * wmag
+        cmom = 0.5 * cd_moment * rho_w * wet * outer ** 3 * wmag
         torque[i, 0] -= cmom * w[i, 0]
         torque[i, 1] -= cmom * w[i, 1]
         torque[i, 2] -= cmom * w[i, 2]
