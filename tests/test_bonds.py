@@ -278,8 +278,9 @@ def test_bonded_floes_are_separate_irregular_clusters():
     sim = Simulation(sc)
     n, labels = sim.bonds.clusters(sim.n)
     sizes = np.bincount(labels)
-    area = np.sum(np.pi * (2 * (sim.R + sim.r)) ** 2 / 4) / 600
-    assert area == pytest.approx(0.6, abs=0.08)
+    area = sim.m.sum() / (920.0 * H) / 600  # the ice the elements carry (their cells) over the region
+    assert area == pytest.approx(0.6, abs=0.04)
+    assert sim.concentration == pytest.approx(area, rel=1e-12)
     assert n >= 6 and np.median(sizes) > 10  # floes of many elements each
     # the floes do not touch: elements of different floes are apart
     from scipy.spatial import cKDTree
@@ -341,17 +342,26 @@ def test_pile_breaks_the_sheet_and_the_results_record_broken_bonds_and_floes(tmp
     assert f"ice breaking: {freed.pieces} pieces freed from the sheet in 0-1.5 s" in capsys.readouterr().out
 
 
-def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("older", [False, True])
+def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
+    """A checkpoint resumes bit for bit; one from a build before the cells (no cell_area, hydro_R, hydro_rim; its
+    elements carry their own volume) resumes as such and says so in its scenario."""
     from ilss.checkpoint import load_checkpoint, save_checkpoint
 
-    sc = scenario_from_dict(LEVEL_PILE)
-    sim = Simulation(sc, threads=1)
+    data = {**LEVEL_PILE, "ice": {**LEVEL_PILE["ice"], "level": {**LEVEL_PILE["ice"]["level"],
+                                                                  "ice_per_cell": not older}}}
+    sim = Simulation(scenario_from_dict(data), threads=1)
     while sim.bonds.broken_total == 0 and sim.time < 1.0:
         sim.step(500)
     assert sim.bonds.broken_total > 0
     save_checkpoint(sim, tmp_path / "c.npz", {"samples": 0, "frames": 0, "csv": []})
+    if older:
+        with np.load(tmp_path / "c.npz") as npz:
+            kept = {k: npz[k] for k in npz.files if k not in ("sim.cell_area", "sim.hydro_R", "sim.hydro_rim")}
+        np.savez(tmp_path / "c.npz", **kept)
     sim.step(3000)
     again, _ = load_checkpoint(tmp_path / "c.npz", threads=1)
+    assert again.scenario.ice.level.ice_per_cell is not older
     again.step(3000)
     assert np.array_equal(again.x, sim.x) and np.array_equal(again.v, sim.v)
     assert np.array_equal(again.bonds.intact, sim.bonds.intact)

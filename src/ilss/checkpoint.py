@@ -84,7 +84,10 @@ def load_checkpoint(path, threads: int | None = None):
     floes = FloeSet.from_arrays(sim_arrays["R"], sim_arrays["r"], meta["density"], sim_arrays["x"],
                                 sim_arrays["q"], sim_arrays["v"], sim_arrays["w"])
     floes.bonds, floes.bond_width = sim_arrays["bond_pairs"], sim_arrays["bond_width"]
-    floes.cell_area = sim_arrays.get("cell_area", floes.cell_area)  # none in a checkpoint from before the cells
+    if "cell_area" in sim_arrays:
+        floes.cell_area = sim_arrays["cell_area"]
+    elif scenario.ice.field != "floes":  # from before the cells: its elements carry their own volume, and it says so
+        scenario.ice.level.ice_per_cell = False
     bond_arrays = {k[6:]: v for k, v in data.items() if k.startswith("bonds.")}
     bodies = []
     for k, st in enumerate(scenario.structures):

@@ -10,7 +10,9 @@
   about ice.diameter.mean_m apart, shrunk about their seeds to the concentration; elements
   are bonded only within their own floe.
 Bond width factors rho = sqrt(3) w_V / L (w_V the Voronoi facet between the two elements) make
-irregular bonds match the lattice's (ilss.bonds).
+irregular bonds match the lattice's (ilss.bonds). Each element carries its cell, its share of the plane
+(``ice.level.ice_per_cell``): the sheet weighs and floats as solid ice of thickness h, and the concentration of
+bonded floes counts the cells.
 """
 
 from __future__ import annotations
@@ -125,8 +127,7 @@ def _elements(scenario: Scenario, rng, x0, x1, y0, y1) -> tuple[np.ndarray, np.n
     """(centres (N, 2), diameters (N,), cell areas (N,)) of the arrangement filling the region [m, m, m^2].
 
     The cell of element i is its share of the plane, A_i = (pi d_i^2/4) / c with c the arrangement's area
-    coverage by the disks: sqrt(3)/2 d^2 on the hexagonal lattice (c = pi/(2 sqrt 3)); zero where
-    ``ice.level.ice_per_cell`` is off."""
+    coverage by the disks: sqrt(3)/2 d^2 on the hexagonal lattice (c = pi/(2 sqrt 3))."""
     lev = scenario.ice.level
     d = lev.element_diameter_m
     if lev.lattice == "hexagonal":
@@ -136,8 +137,12 @@ def _elements(scenario: Scenario, rng, x0, x1, y0, y1) -> tuple[np.ndarray, np.n
     else:
         centres, diameters = irregular_centres(rng, x0, x1, y0, y1, d)
         coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
-    cells = np.pi * diameters ** 2 / 4 / coverage if lev.ice_per_cell else np.zeros(len(centres))
-    return centres, diameters, cells
+    return centres, diameters, np.pi * diameters ** 2 / 4 / coverage
+
+
+def _ice_area(scenario: Scenario, diameters, cells) -> np.ndarray:
+    """Plan area of ice each element carries [m^2]: its cell, or with ``ice.level.ice_per_cell`` off its disk."""
+    return cells if scenario.ice.level.ice_per_cell else np.pi * diameters ** 2 / 4
 
 
 def _floe_set(scenario: Scenario, centres, diameters, cells, pairs, rho, fixed) -> FloeSet:
@@ -165,12 +170,13 @@ def _floe_set(scenario: Scenario, centres, diameters, cells, pairs, rho, fixed) 
     floes.bonds = np.ascontiguousarray(pairs, dtype=np.int64)
     floes.bond_width = np.ascontiguousarray(rho, dtype=float)
     floes.fixed = fixed
-    floes.cell_area = np.ascontiguousarray(cells, dtype=float)
+    if ice.level.ice_per_cell:
+        floes.cell_area = np.ascontiguousarray(cells, dtype=float)
     return floes
 
 
 def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
-    """The level-ice sheet of the scenario and its area coverage by disks [-]."""
+    """The level-ice sheet of the scenario and its area coverage by ice (the cells, or the disks) [-]."""
     lev = scenario.ice.level
     x0, x1, y0, y1 = _region(scenario)
     rng = np.random.default_rng(scenario.seed)
@@ -191,21 +197,24 @@ def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
         axis = 0 if side[0] == "x" else 1
         bound = {"x_min": x0, "x_max": x1, "y_min": y0, "y_max": y1}[side]
         fixed |= np.abs(centres[:, axis] - bound) < 0.5 * diameters + 0.75 * d
-    coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
+    coverage = float(np.sum(_ice_area(scenario, diameters, cells)) / ((x1 - x0) * (y1 - y0)))
     return _floe_set(scenario, centres, diameters, cells, pairs, rho, fixed), coverage
 
 
 def bonded_floes(scenario: Scenario) -> tuple[FloeSet, float]:
-    """Irregular floes (shrunk Voronoi cells) made of bonded elements, and the area coverage [-]."""
+    """Irregular floes (shrunk Voronoi cells) made of bonded elements, and their area coverage by ice [-]."""
     ice = scenario.ice
     x0, x1, y0, y1 = _region(scenario)
     rng = np.random.default_rng(scenario.seed)
     size = ice.diameter.mean_m
     seeds = poisson_points(rng, x0 - size, x1 + size, y0 - size, y1 + size, size)
     centres, diameters, cells = _elements(scenario, rng, x0, x1, y0, y1)
+    area = (x1 - x0) * (y1 - y0)
     tree = cKDTree(seeds)
     _, owner = tree.query(centres)
-    shrink = min(1.0, math.sqrt(ice.concentration / 0.9069))  # a lattice covers pi/(2 sqrt 3) of the plane
+    # shrinking the cells about their seeds by s keeps s^2 of the ice the arrangement carries
+    carried = float(np.sum(_ice_area(scenario, diameters, cells))) / area
+    shrink = min(1.0, math.sqrt(ice.concentration / carried))
     inner = seeds[owner] + (centres - seeds[owner]) / shrink
     _, owner_inner = tree.query(inner)
     keep = owner_inner == owner
@@ -213,5 +222,5 @@ def bonded_floes(scenario: Scenario) -> tuple[FloeSet, float]:
     pairs, rho = neighbour_bonds(centres, diameters, ice.level.lattice)
     same = owner[pairs[:, 0]] == owner[pairs[:, 1]]
     fixed = np.zeros(len(centres), dtype=bool)
-    coverage = float(np.sum(np.pi * diameters ** 2 / 4) / ((x1 - x0) * (y1 - y0)))
+    coverage = float(np.sum(_ice_area(scenario, diameters, cells)) / area)
     return _floe_set(scenario, centres, diameters, cells, pairs[same], rho[same], fixed), coverage

@@ -103,6 +103,9 @@ class Simulation:
             raise ScenarioError("every floe needs a positive thickness (dilation radius r > 0)")
         # elements that carry a cell of level ice weigh rho_i A_cell h and float as upright cylinders of that plan
         # area (hydro_R, no rounded rim); their moments of inertia scale with the mass
+        if len(floes.cell_area) not in (0, n):
+            raise ScenarioError(f"floes.cell_area has {len(floes.cell_area)} entries: allowed none or one per floe "
+                                f"({n})")
         self.cell_area = (floes.cell_area.copy() if len(floes.cell_area) else np.zeros(n))
         cell = self.cell_area > 0
         self.vol = carried_volume(self.R, self.r, self.cell_area)
