@@ -344,8 +344,8 @@ def test_pile_breaks_the_sheet_and_the_results_record_broken_bonds_and_floes(tmp
 
 @pytest.mark.parametrize("older", [False, True])
 def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
-    """A checkpoint resumes bit for bit; one from a build before the cells (no cell_area, hydro_R, hydro_rim; its
-    elements carry their own volume) resumes as such and says so in its scenario."""
+    """A checkpoint resumes bit for bit; one from a build before the cells (no cell_area; its elements carry their
+    own volume) resumes as such and says so in its scenario."""
     from ilss.checkpoint import load_checkpoint, save_checkpoint
 
     data = {**LEVEL_PILE, "ice": {**LEVEL_PILE["ice"], "level": {**LEVEL_PILE["ice"]["level"],
@@ -357,7 +357,7 @@ def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
     save_checkpoint(sim, tmp_path / "c.npz", {"samples": 0, "frames": 0, "csv": []})
     if older:
         with np.load(tmp_path / "c.npz") as npz:
-            kept = {k: npz[k] for k in npz.files if k not in ("sim.cell_area", "sim.hydro_R", "sim.hydro_rim")}
+            kept = {k: npz[k] for k in npz.files if k != "sim.cell_area"}
         np.savez(tmp_path / "c.npz", **kept)
     sim.step(3000)
     again, _ = load_checkpoint(tmp_path / "c.npz", threads=1)

@@ -25,9 +25,10 @@ from .scenario import parse_scenario
 from .structures import Body
 
 #: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates; "disk", which
-#: elements turn, follows from R and the bonds, so a checkpoint of an older build resumes with this build's rule)
+#: elements turn, follows from R and the bonds, so a checkpoint of an older build resumes with this build's rule;
+#: the buoyancy's cylinders, "hydro_R" and "hydro_rim", follow from R and the saved cell areas)
 _DERIVED = {"scenario", "floes", "structures", "reporters", "timestep", "tables", "wave_dir", "threads", "bonds",
-            "applied_force", "disk"}
+            "applied_force", "disk", "hydro_R", "hydro_rim"}
 _SCALARS = (bool, int, float, np.integer, np.floating, np.bool_)
 
 
