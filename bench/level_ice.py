@@ -33,6 +33,8 @@ def scenario(disks: int) -> dict:
         "ice": {"field": "level", "thickness_m": h,
                 "region": {"x_min": 70.0, "x_max": 70.0 + length, "y_min": -width / 2, "y_max": width / 2},
                 "level": {"element_diameter_m": d, "fixed_edges": ["x_max", "y_min", "y_max"]}},
+        # the coupled water's matrix takes at most 10 000 elements: this sheet has each element's own added mass
+        "hydro": {"sheet_heave_model": "local"},
         "structures": [{"name": "icebreaker", "shape": {"kind": "icebreaker"},
                         "motion": {"kind": "constant", "speed_m_s": 2.0}}],
         "time": {"duration_s": 10.0},

@@ -344,12 +344,16 @@ def test_pile_breaks_the_sheet_and_the_results_record_broken_bonds_and_floes(tmp
 
 @pytest.mark.parametrize("older", [False, True])
 def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
-    """A checkpoint resumes bit for bit; one from a build before the cells (no cell_area; its elements carry their
-    own volume) resumes as such and says so in its scenario."""
+    """A checkpoint resumes bit for bit, the coupled water's inverse included; one from a build before the cells and
+    the coupled water (no cell_area, no sheet_heave_model: its elements carry their own volume and their own heave
+    added mass) resumes as such and says so in its scenario."""
+    import json
+
     from ilss.checkpoint import load_checkpoint, save_checkpoint
 
     data = {**LEVEL_PILE, "ice": {**LEVEL_PILE["ice"], "level": {**LEVEL_PILE["ice"]["level"],
-                                                                  "ice_per_cell": not older}}}
+                                                                  "ice_per_cell": not older}},
+            "hydro": {"sheet_heave_model": "local" if older else "coupled"}}
     sim = Simulation(scenario_from_dict(data), threads=1)
     while sim.bonds.broken_total == 0 and sim.time < 1.0:
         sim.step(500)
@@ -358,14 +362,19 @@ def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
     if older:
         with np.load(tmp_path / "c.npz") as npz:
             kept = {k: npz[k] for k in npz.files if k != "sim.cell_area"}
+        meta = json.loads(kept["meta"].tobytes().decode())
+        meta["scenario"] = meta["scenario"].replace('sheet_heave_model = "local"\n', "")
+        kept["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
         np.savez(tmp_path / "c.npz", **kept)
     sim.step(3000)
     again, _ = load_checkpoint(tmp_path / "c.npz", threads=1)
     assert again.scenario.ice.level.ice_per_cell is not older
+    assert again.scenario.hydro.sheet_heave_model == ("local" if older else "coupled")
     again.step(3000)
     assert np.array_equal(again.x, sim.x) and np.array_equal(again.v, sim.v)
     assert np.array_equal(again.bonds.intact, sim.bonds.intact)
     assert again.bonds.broken_total == sim.bonds.broken_total
+    assert older or again.sheet_water.updates > 0  # the coupled water's inverse was updated after the resume
 
 
 def test_point_load_on_a_floating_sheet_breaks_it_at_the_plate_stress_next_to_the_load():
@@ -442,7 +451,7 @@ def test_line_load_along_a_free_edge_cracks_the_sheet_radially_at_the_plate_solu
     assert np.all(np.abs(ends[:, 1] - edge_y) < d) and np.all(np.abs(ends[:, 0] - middle) < 1.5 * d)
 
 
-def _heaving_sheet(heave: bool, cracks=(), surface="ice"):
+def _heaving_sheet(heave: bool, cracks=(), surface="ice", model="local"):
     """A 6 m x 6 m sheet in calm water without drag or added-mass coefficient, released 5 cm below its level."""
     sc = scenario_from_dict({
         "domain": {"x_min": 0, "x_max": 20, "y_min": 0, "y_max": 20, "periodic_x": False, "periodic_y": False},
@@ -450,7 +459,7 @@ def _heaving_sheet(heave: bool, cracks=(), surface="ice"):
                 "region": {"x_min": 7, "x_max": 13, "y_min": 7, "y_max": 13},
                 "material": {"youngs_modulus_Pa": E, "poisson_ratio": NU}},
         "hydro": {"form_drag": 0.0, "skin_drag": 0.0, "heave_drag": 0.0, "drag_moment": 0.0, "added_mass": 0.0,
-                  "sheet_heave_added_mass": heave, "sheet_heave_surface": surface},
+                  "sheet_heave_added_mass": heave, "sheet_heave_surface": surface, "sheet_heave_model": model},
         "time": {"duration_s": 30.0}})
     sim = Simulation(sc)
     sim.x[:, 2] -= 0.05

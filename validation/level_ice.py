@@ -21,9 +21,11 @@ the h = 1 m ship with that 60 deg bow, with the heave added mass, at 2 and 3 m/s
 check: the h = 1 m, 3 m/s ship, default and blunt, over 145 m with elements of 2h and 115 m with h (named
 ..._x<travel>); the ship's resolution check: the h = 1 m, 2 m/s ship with elements of 4h and h (4 and 1 m; the latter
 about 1 h on one core), the h = 1 m, 3 m/s ship with elements of h, and the h = 0.5 m, 2 m/s ship with elements of 4h
-(2 m). The main runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) at the rigid lid's value
-(sheet_heave_surface = "ice"); --all repeats the two 2 m/s ships of the flow check and the cone with the open water's
-value (named ..._openwater); the other checks, the cone's other element sizes among them, run without it, each against
+(2 m). The main runs have the sheet's heave added mass (hydro.sheet_heave_added_mass) with the water coupled under
+the whole sheet (sheet_heave_model = "coupled"); --all repeats the two 2 m/s ships of the flow check and the cone with
+each element's local heave added mass at the open water's value (named ..._openwater), and the local check (also alone
+with --only local) the h = 1 m ships and the cone with the local model at the rigid lid's value (named ..._local); the
+other checks, the cone's other element sizes among them, run without it, each against
 its case without it (named ..._noheave). The parameter check (with --all): the h = 1 m, 2 m/s ship and the cone with
 their bonds' damping ratio at 0.5 and 1 (..._bd<zeta>), the ice-ice friction at 0.5 (..._mui0.5) and the ice-structure
 friction at 0.2 and 0 (..._mu0.2, ..._mu0), with the heave added mass, against the main runs. The crushing check (with
@@ -116,14 +118,20 @@ def _flowing(case: dict, flow: bool) -> dict:
     return case
 
 
-def _heaving(case: dict, heave: bool, plain: bool, surface: str = "ice") -> dict:
-    """The case with or without the sheet's heave added mass; a plain case without it is named ..._noheave, one
-    with the open water's (half) value ..._openwater."""
-    case["hydro"] = {**case["hydro"], "sheet_heave_added_mass": heave, "sheet_heave_surface": surface}
+def _heaving(case: dict, heave: bool, plain: bool, surface: str = "ice", model: str = "coupled") -> dict:
+    """The case with or without the sheet's heave added mass (hydro.sheet_heave_model: the water coupled under the
+    whole sheet, the default, or each element's local added mass, which the open water's value takes); a plain case
+    without it is named ..._noheave, one with the local model ..._local, and with the open water's (half) value of
+    it ..._openwater."""
+    model = "local" if surface == "open_water" else model
+    case["hydro"] = {**case["hydro"], "sheet_heave_added_mass": heave, "sheet_heave_surface": surface,
+                     "sheet_heave_model": model}
     if plain and not heave:
         case["name"] += "_noheave"
     elif heave and surface == "open_water":
         case["name"] += "_openwater"
+    elif heave and model == "local":
+        case["name"] += "_local"
     return case
 
 
@@ -165,7 +173,8 @@ def blunt_case(v: float, element_m: float, travel_m: float = TRAVEL_M) -> dict:
 
 
 def ship_case(h: float, v: float, modulus_Pa: float = MODULUS_PA, flow: bool = False, heave: bool = True,
-              surface: str = "ice", element_m: float | None = None, travel_m: float = TRAVEL_M) -> dict:
+              surface: str = "ice", element_m: float | None = None, travel_m: float = TRAVEL_M,
+              model: str = "coupled") -> dict:
     """The icebreaker at v in a sheet h thick with elements element_m wide (default 2 h; another size is named
     ..._d<element_m>), over travel_m of travel (the sheet 10 m longer; another travel is named ..._x<travel_m>)."""
     half = sheet_half_width(h, modulus_Pa)
@@ -185,11 +194,11 @@ def ship_case(h: float, v: float, modulus_Pa: float = MODULUS_PA, flow: bool = F
         "loads": {"steady_start_s": (travel_m - WINDOW_M) / v},
         "time": {"duration_s": travel_m / v},
         "output": {"frame_interval_s": 5.0 / v, "series_interval_s": 0.05},
-    }, modulus_Pa), flow), heave, modulus_Pa == MODULUS_PA and not flow, surface)
+    }, modulus_Pa), flow), heave, modulus_Pa == MODULUS_PA and not flow, surface, model)
 
 
 def cone_case(element_m: float = 0.6, modulus_Pa: float = MODULUS_PA, flow: bool = False,
-              heave: bool = True, surface: str = "ice") -> dict:
+              heave: bool = True, surface: str = "ice", model: str = "coupled") -> dict:
     """The cone in 0.3 m ice with elements element_m wide: 30 s with 0.6 m elements (2 h) at the contact modulus in
     still water, 20 s otherwise (the time step falls with the element size and the modulus: about 30 min on one
     core with 0.3 m elements, 20 min at 5 GPa)."""
@@ -209,7 +218,7 @@ def cone_case(element_m: float = 0.6, modulus_Pa: float = MODULUS_PA, flow: bool
         "loads": {"steady_start_s": 8.0},
         "time": {"duration_s": 30.0 if base else 20.0},
         "output": {"frame_interval_s": 1.0, "series_interval_s": 0.02},
-    }, modulus_Pa), flow), heave, base, surface)
+    }, modulus_Pa), flow), heave, base, surface, model)
 
 
 def main_ships(everything: bool = True) -> list[tuple[float, float]]:
@@ -217,7 +226,20 @@ def main_ships(everything: bool = True) -> list[tuple[float, float]]:
     return [(h, v) for h in THICKNESS for v in SPEED if everything or (h, v) not in COSTLY]
 
 
+#: the local check (with --all, or alone with --only local): these ships (h, v) and the cone with the sheet's local
+#: heave added mass (hydro.sheet_heave_model = "local", the model of the passes before the sixteenth) instead of the
+#: water coupled under the whole sheet
+LOCAL_SHIPS = ((1.0, 1.0), (1.0, 2.0), (1.0, 3.0))
+
+
+def local_cases() -> list[dict]:
+    """The local check's runs (LOCAL_SHIPS and the cone), named ..._local."""
+    return [ship_case(h, v, model="local") for h, v in LOCAL_SHIPS] + [cone_case(model="local")]
+
+
 def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
+    if only == "local":
+        return {c["name"]: c for c in local_cases()}
     if only == "crushing":  # the crushing check and the cases it is checked against
         plain = ([ship_case(h, v) for h, v in main_ships(everything)] + [cone_case()]
                  + (resolution_ships() if everything else []))
@@ -242,7 +264,7 @@ def cases(only: str | None = None, everything: bool = False) -> dict[str, dict]:
                            cone_case(surface="open_water")]
                         + [varied_case(cone_case(), k) for k in PARAMETER_CHECK]})
     if everything:
-        out.update({c["name"]: c for c in crushing_cases() if c["name"].startswith(only or "")})
+        out.update({c["name"]: c for c in crushing_cases() + local_cases() if c["name"].startswith(only or "")})
     return out
 
 
@@ -345,8 +367,9 @@ def main(argv=None) -> None:
     sub = ap.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run")
     r.add_argument("--jobs", type=int, default=2)
-    r.add_argument("--only", choices=["ship", "cone", "crushing"],
-                   help="the ships, the cone, or the crushing check with the cases it is checked against")
+    r.add_argument("--only", choices=["ship", "cone", "crushing", "local"],
+                   help="the ships, the cone, the crushing check with the cases it is checked against, or the local "
+                        "check (three ships and the cone with each element's local heave added mass)")
     r.add_argument("--all", action="store_true",
                    help="also the costliest ship case (h = 0.5 m at 1 m/s), the cone with 0.3 and 1.2 m elements, the "
                         "modulus check (the h = 1 m, 2 m/s ship and the cone with their sheets at 5 GPa), the flow "
@@ -367,7 +390,8 @@ def main(argv=None) -> None:
         from validation_table import write_table
 
         write_table(OUT, ROOT.parent / "docs" / "validation.md", THICKNESS, SPEED, cone_case()["name"],
-                    [cone_case(d, heave=False)["name"] for d in CONE_ELEMENTS], check_pairs(),
+                    [cone_case(d, heave=False)["name"] for d in CONE_ELEMENTS],
+                    [(local["name"], local["name"].removesuffix("_local")) for local in local_cases()], check_pairs(),
                     bow_runs(), blunt_runs(), travel_runs(),
                     [[ship_case(h, v, element_m=d)["name"] + suffix for d in sizes]
                      for (h, v), sizes in SHIP_ELEMENTS.items() for suffix in ("", "_crush")], crushing_groups(),

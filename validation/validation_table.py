@@ -28,18 +28,22 @@ def _scenario(ds):
 
 
 def heave_kind(ds) -> str:
-    """The heave added mass the run gave bonded ice: "" (none), "rigid lid" or "open water" (hydro.
-    sheet_heave_added_mass and sheet_heave_surface). Runs made before a key existed (their stored scenario lacks it)
-    had none, or the open water's value."""
+    """The heave added mass the run gave bonded ice: "" (none), "coupled" (the water under the whole sheet),
+    "rigid lid" or "open water" (each element's local one; hydro.sheet_heave_added_mass, sheet_heave_model and
+    sheet_heave_surface). Runs made before a key existed (their stored scenario lacks it) had none, the local model,
+    or the open water's value."""
     hydro = tomllib.loads(ds.attrs["scenario"]).get("hydro", {})
     if not hydro.get("sheet_heave_added_mass", False):
         return ""
+    if hydro.get("sheet_heave_model", "local") == "coupled":
+        return "coupled"
     return "rigid lid" if hydro.get("sheet_heave_surface", "open_water") == "ice" else "open water"
 
 
 def heave_flag(kind: str) -> str:
-    """What a row says of a run's heave added mass where it is not the default's (the rigid lid)."""
-    return {"rigid lid": "", "open water": "heave added mass of open water"}.get(kind, "no heave added mass")
+    """What a row says of a run's heave added mass where it is not the default's (the coupled water)."""
+    return {"coupled": "", "rigid lid": "local heave added mass",
+            "open water": "local heave added mass of open water"}.get(kind, "no heave added mass")
 
 
 def _estimates(ds, sc) -> dict[str, Estimate]:
@@ -606,10 +610,11 @@ def heave_note(out: Path, names) -> str:
     return f"- all runs above {what} (docs/physics.md §6.7)"
 
 
-def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, check_pairs, bow_runs, blunt_runs,
-                travel_runs, ship_runs, crushing_groups, parameter_runs, parts_runs) -> None:
+def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, local_pairs, check_pairs, bow_runs,
+                blunt_runs, travel_runs, ship_runs, crushing_groups, parameter_runs, parts_runs) -> None:
     """cone_run: the cone case; cone_runs: the cone with its element sizes, all without the heave added mass;
-    check_pairs: (run, the same with one thing changed); bow_runs: the h = 1 m, 2 m/s ship, then other bows;
+    local_pairs: (run with each element's local heave added mass, the case); check_pairs: (run, the same with one
+    thing changed); bow_runs: the h = 1 m, 2 m/s ship, then other bows;
     blunt_runs: the h = 1 m ship with the default hull and then with the blunt bow, at other speeds and elements;
     travel_runs: a ship, then the same over a longer travel, for each hull and element size;
     ship_runs: (a ship, then with other element sizes), elastic and with crushing, for each ship checked;
@@ -622,9 +627,15 @@ def write_table(out: Path, target: Path, thickness, speed, cone_run, cone_runs, 
             heave_note(out, [cone_run]), "",
             "### The cone with other element sizes", "", *resolution_rows(out, cone_runs), "",
             heave_note(out, cone_runs), "",
+            "### The water under the sheet coupled, against each element's own added mass", "",
+            "The ships at h = 1 m and the cone with each element's local heave added mass (`hydro.sheet_heave_model = "
+            "\"local\"`, the model of the passes before the sixteenth), then with the water coupled under the whole "
+            "sheet (the default, docs/physics.md §6.7); each pair over the window of the shorter run.", "",
+            *check_rows(out, local_pairs), "",
             "### The water under the sheet, the sheet at sea ice's modulus, and the water flowing round the structure",
             "", "Each pair over the window of the shorter run: the heave added mass first (each case without it and "
-            "with it, then with the open water's value and the rigid lid's), then the other checks, all without it.",
+            "with it, then with the open water's value and the rigid lid's), then the other checks, all without it. "
+            "Runs before the sixteenth pass had each element's local heave added mass (docs/physics.md §6.7).",
             "", *check_rows(out, check_pairs), "",
             "### The hull's bow", "", "The ship at h = 1 m, 2 m/s; the same sheet, speed and window.", "",
             *bow_rows(out, bow_runs), "",

@@ -26,9 +26,12 @@ from .structures import Body
 
 #: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates; "disk", which
 #: elements turn, follows from R and the bonds, so a checkpoint of an older build resumes with this build's rule;
-#: the buoyancy's cylinders, "hydro_R" and "hydro_rim", follow from R and the saved cell areas)
+#: the buoyancy's cylinders, "hydro_R" and "hydro_rim", follow from R and the saved cell areas; the coupled water,
+#: "sheet_water", is saved apart)
 _DERIVED = {"scenario", "floes", "structures", "reporters", "timestep", "tables", "wave_dir", "threads", "bonds",
-            "applied_force", "disk", "hydro_R", "hydro_rim"}
+            "applied_force", "disk", "hydro_R", "hydro_rim", "sheet_water"}
+#: the coupled water's attributes rebuilt on resume: its single-precision inverse follows from the double one
+_WATER_DERIVED = {"inverse", "heaving", "plan", "size", "rho_w"}
 _SCALARS = (bool, int, float, np.integer, np.floating, np.bool_)
 
 
@@ -57,6 +60,10 @@ def save_checkpoint(sim, path, outputs: dict) -> Path:
         bond_arrays, bond_scalars = _state(sim.bonds, {"law"})
         data.update({f"bonds.{k}": v for k, v in bond_arrays.items()})
         scalars["bonds.broken_total"] = bond_scalars["broken_total"]
+    if sim.sheet_water is not None:
+        water_arrays, water_scalars = _state(sim.sheet_water, _WATER_DERIVED)
+        data.update({f"water.{k}": v for k, v in water_arrays.items()})
+        scalars.update({f"water.{k}": v for k, v in water_scalars.items()})
     for k, body in enumerate(sim.structures.bodies):
         data[f"body{k}.vertices"] = body.mesh.vertices
         data[f"body{k}.triangles"] = body.mesh.triangles
@@ -89,6 +96,8 @@ def load_checkpoint(path, threads: int | None = None):
         floes.cell_area = sim_arrays["cell_area"]
     elif scenario.ice.field != "floes":  # from before the cells: its elements carry their own volume, and it says so
         scenario.ice.level.ice_per_cell = False
+    if "sheet_heave_model" not in meta["scenario"]:  # from before the coupled water: each element's own added mass
+        scenario.hydro.sheet_heave_model = "local"
     bond_arrays = {k[6:]: v for k, v in data.items() if k.startswith("bonds.")}
     bodies = []
     for k, st in enumerate(scenario.structures):
@@ -104,10 +113,17 @@ def load_checkpoint(path, threads: int | None = None):
     for name, value in meta["scalars"].items():
         if name.startswith("bonds."):
             setattr(sim.bonds, name[6:], value)
+        elif name.startswith("water."):
+            setattr(sim.sheet_water, name[6:], value)
         else:
             setattr(sim, name, value)
     for name, value in bond_arrays.items():
         setattr(sim.bonds, name, value.copy())
+    for name, value in data.items():
+        if name.startswith("water."):
+            setattr(sim.sheet_water, name[6:], value.copy())
+    if sim.sheet_water is not None and "water.exact" in data:
+        sim.sheet_water._fresh = True  # its single-precision inverse from the saved one
     for name, value in st_arrays.items():
         setattr(sim.structures, name, value.copy())
     for name, value in meta["structure_scalars"].items():

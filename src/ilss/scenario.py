@@ -292,21 +292,37 @@ class Hydro(_Section):
     rim_rings: int = Field(3, ge=1, le=16, description="Buoyancy elements: rings over the rounded rim.")
     sectors: int = Field(20, ge=4, le=128, description="Buoyancy elements: sectors per ring.")
     sheet_heave_added_mass: bool = Field(
-        True, description="Bonded ice (level ice) moves the water under it as it bends: vertically each element "
-        "carries rho_w A L_a of added mass, L_a = c min(a, l), a the radius of its floe's area, l the sheet's "
-        "characteristic length, c set by sheet_heave_surface (docs/physics.md §6.7). False: only the added mass "
-        "coefficient."
+        True, description="Bonded ice (level ice, bonded floes) moves the water under it as it bends and heaves: "
+        "vertically it carries the water's added mass, modelled as sheet_heave_model says (docs/physics.md §6.7). "
+        "False: only the added mass coefficient."
     )
     sheet_heave_surface: Literal["ice", "open_water"] = Field(
-        "ice", description="What surrounds each floe of bonded ice at the surface, for its heave added mass: 'ice' "
-        "holds the water's surface as a rigid lid (a piston in a baffle, 8/3 rho_w a^3, c = 8/(3 pi)); 'open_water' "
-        "keeps zero pressure round it (4/3 rho_w a^3, c = 4/(3 pi), half as much)."
+        "ice", description="For the local model: what surrounds each floe of bonded ice at the surface: 'ice' holds "
+        "the water's surface as a rigid lid (a piston in a baffle, 8/3 rho_w a^3, c = 8/(3 pi)); 'open_water' keeps "
+        "zero pressure round it (4/3 rho_w a^3, c = 4/(3 pi), half as much). The coupled model takes 'ice'."
+    )
+    sheet_heave_model: Literal["coupled", "local"] = Field(
+        "coupled", description="How the water under bonded ice is modelled, where sheet_heave_added_mass is true. "
+        "'coupled': the water under all of it as one potential flow under a rigid lid, (M + rho_w K) a_z = F_z with "
+        "K the lid's added-mass matrix: an element pushed on its own carries the water of its own disk, a bending "
+        "sheet that of its bowl (rho_w/k per unit area), and the broken pieces push on each other through the "
+        "water; its matrix holds n^2 numbers for the n elements free to move (at most 10 000). 'local': each "
+        "element carries rho_w A L_a, L_a = c min(a, l), a the radius of its floe's area, l the sheet's "
+        "characteristic length, c set by sheet_heave_surface; cheaper, but too heavy for an element pushed on its "
+        "own and too light for a swell longer than l."
     )
     structure_flow: bool = Field(
         False, description="Water flows round the structures (potential flow of the double body, docs/physics.md "
         "§6.6): a moving hull pushes the water aside and down, and a current parts round a fixed structure. Floes "
         "feel its drag and inertia. False: the water moves only with the current and the waves."
     )
+
+    @model_validator(mode="after")
+    def _lid(self) -> Hydro:
+        if self.sheet_heave_added_mass and self.sheet_heave_model == "coupled" and self.sheet_heave_surface != "ice":
+            raise ValueError("sheet_heave_model = 'coupled' takes the rigid lid: sheet_heave_surface must be 'ice' "
+                             "(open water round each floe applies to sheet_heave_model = 'local')")
+        return self
 
 
 class Time(_Section):

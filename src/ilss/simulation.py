@@ -32,6 +32,7 @@ from .kernels import structure as kstructure
 from .empirical import characteristic_length
 from .material import ice_properties
 from .scenario import Scenario, ScenarioError
+from .sheet_water import SheetWater
 from .structures import Body, StructureSet, build_bodies, clear_of_structures
 
 
@@ -126,6 +127,7 @@ class Simulation:
         self.w = floes.w.copy()
         # held floes: mobile[i] = (translation, rotation) multipliers of the kicks (0 = held)
         self.mobile = np.ones((n, 2))
+        self.sheet_water = None  # the coupled heave added mass (hydro.sheet_heave_model = "coupled"), set below
         self.hold(np.flatnonzero(floes.fixed_mask))
         c = sc.contact
         if c.normal_stiffness_N_m is not None:
@@ -184,6 +186,12 @@ class Simulation:
         self._heave_broken = -1  # bonds.broken_total when heave_length was last set
         self._heave_cap = None  # (plan area, l or 0) per element, set at the first heave_length
         self.vsub = np.zeros(n)
+        self.az = np.zeros(n)  # vertical acceleration where coupled (the water under the sheet as one flow) [m/s^2]
+        self.coupled = np.zeros(n, dtype=np.bool_)
+        if sc.water.enabled and h.sheet_heave_added_mass and h.sheet_heave_model == "coupled" and len(self.bond_pairs):
+            heaving = np.zeros(n, dtype=np.bool_)
+            heaving[self.bond_pairs.ravel()] = True
+            self.sheet_water = SheetWater(self, heaving)
         # neighbour list
         rb = self.R + self.r
         self.rb = rb
@@ -263,6 +271,8 @@ class Simulation:
         for k, held in enumerate((translation, rotation)):
             if held:
                 self.mobile[floes, k] = 0.0
+        if self.sheet_water is not None:
+            self.sheet_water.invalidate()
 
     def _set_angular_momentum(self, w):
         """L = I_w w with I_w = I_d 1 + (I_a - I_d) n n^T."""
@@ -351,12 +361,12 @@ class Simulation:
                         raise ScenarioError(text)
                     raise SimulationStopped(f"stopped at t = {self.time:.6g} s: {text}")
 
-    def _add_pair_chunks(self) -> None:
-        """force/torque += the pair chunks over their floe ranges (done inside kick() during a step)."""
-        integrate.add_spills(self.force, self.torque, self.spill_j, self.spill_f, self.nspill)
-        for c, (lo, hi) in enumerate(self.crange):
-            self.force[lo:hi + 1] += self.fbuf[c, lo:hi + 1]
-            self.torque[lo:hi + 1] += self.tbuf[c, lo:hi + 1]
+    def _gather(self) -> None:
+        """force/torque += the pair chunks; then the coupled vertical accelerations from the total forces."""
+        integrate.gather(self.force, self.torque, self.fbuf, self.tbuf, self.crange, self.spill_j, self.spill_f,
+                         self.nspill)
+        if self.sheet_water is not None:
+            self.sheet_water.accelerate(self)
 
     def _forces(self, spring_dt: float | None = None) -> None:
         """Hydrodynamics, walls and floe pairs on top of gravity (already in force); pairs go to chunks.
@@ -370,7 +380,8 @@ class Simulation:
             core, rim, cs, sn = self.tables
             if self.flows:
                 self._structure_flow()
-            if self.bonds is not None and h.sheet_heave_added_mass and self.bonds.broken_total != self._heave_broken:
+            if self.bonds is not None and h.sheet_heave_added_mass and h.sheet_heave_model == "local" and \
+                    self.bonds.broken_total != self._heave_broken:
                 self._set_heave_length()
             hydro.hydro_forces(
                 self.x, self.q, self.v, self.w, self.hydro_R, self.hydro_rim, self.r, self.vol, wat.density_kg_m3,
@@ -451,7 +462,7 @@ class Simulation:
         self._rebuild()
         integrate.start_forces(self.force, self.torque, self.m, self.scenario.gravity_m_s2)
         self._forces(spring_dt=0.0)
-        self._add_pair_chunks()
+        self._gather()
 
     def step(self, n: int = 1) -> None:
         """Advance n time steps (no reporters called, no guard: see run())."""
@@ -460,8 +471,8 @@ class Simulation:
         st = self.structures
         for _ in range(n):
             moved = integrate.kick_drift(self.x, self.v, self.L, self.w, self.q, self.nrm, self.force,
-                                         self.torque, self.m, self.madd, self.madd_z, self.inv_ia, self.inv_id,
-                                         self.disk,
+                                         self.torque, self.m, self.madd, self.madd_z, self.az, self.coupled,
+                                         self.inv_ia, self.inv_id, self.disk,
                                          self.mobile, self.dt, g, self.x_ref, self.box, self.periodic)
             body_moved = 0.0
             if st.n:
@@ -477,9 +488,9 @@ class Simulation:
             self._forces()
             if st.n:
                 st.half_kick(self.dt)
-            integrate.kick(self.v, self.L, self.w, self.nrm, self.force, self.torque, self.fbuf, self.tbuf,
-                           self.crange, self.spill_j, self.spill_f, self.nspill, self.m, self.madd, self.madd_z,
-                           self.inv_ia, self.inv_id, self.mobile, self.dt)
+            self._gather()
+            integrate.kick(self.v, self.L, self.w, self.nrm, self.force, self.torque, self.m, self.madd, self.madd_z,
+                           self.az, self.coupled, self.inv_ia, self.inv_id, self.mobile, self.dt)
 
     # -- diagnostics --------------------------------------------------------------
     @property

@@ -9,7 +9,7 @@ mean K_n = 2 k_i k_j/(k_i + k_j) (= k_i for equal floes); a wall uses K = factor
 The damping mass is m* = m_i' m_j'/(m_i' + m_j') with m' = m + m_a, the mass the integrator
 moves, so the set restitution holds in water too (m* = m_i' at a wall).
 Forces on pairs go into one buffer per chunk of the pair list (no races; the chunks depend on N
-only, so results do not depend on the thread count); integrate.kick() adds them in a fixed order.
+only, so results do not depend on the thread count); integrate.gather() adds them in a fixed order.
 A chunk's buffer covers the floes near its own rows (crange); the few partners far outside it
 (across a periodic boundary, say) go to a short spill list instead, so that zeroing and adding
 the buffers costs about N per step, not N per chunk.

@@ -62,11 +62,13 @@ def update_normals(q, nrm):
 
 
 @nb.njit(cache=True, parallel=True)
-def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, inv_a, inv_d, disk, mobile, dt, g, x_ref, box,
-               periodic):
+def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, az, coupled, inv_a, inv_d, disk, mobile, dt, g,
+               x_ref, box, periodic):
     """First half kick and the drift: v, L += dt/2 (F/(m+m_a), T); x += v dt; q turned by w dt.
 
-    Vertically the mass is m + m_a + m_az (madd_z: the heave added mass of bonded ice, kernels.hydro).
+    Vertically the mass is m + m_a + m_az (madd_z: the local heave added mass of bonded ice, kernels.hydro), or,
+    where coupled[i], the vertical acceleration is az[i] (the water under the sheet as one flow,
+    kernels.sheet_water).
 
     mobile[i] = (translation, rotation) multiplies the kicks: 0 holds a floe (its v or L stays 0).
 
@@ -80,12 +82,8 @@ def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, inv_a, inv_d,
     ilx = 1.0 / box[0]
     ily = 1.0 / box[1]
     for i in nb.prange(x.shape[0]):
-        inv = mobile[i, 0] / (m[i] + madd[i])
-        inv_z = mobile[i, 0] / (m[i] + madd[i] + madd_z[i])
-        spin = h * mobile[i, 1]
+        _half_kick(v, L, force, torque, m, madd, madd_z, az, coupled, mobile, h, i)
         for b in range(3):
-            v[i, b] = _flush(v[i, b] + h * force[i, b] * (inv_z if b == 2 else inv))
-            L[i, b] = _flush(L[i, b] + spin * torque[i, b])
             x[i, b] += dt * v[i, b]
         _omega(L, nrm, i, inv_a[i], inv_d[i], w)
         wx, wy, wz = w[i, 0], w[i, 1], w[i, 2]
@@ -127,17 +125,11 @@ def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, inv_a, inv_d,
 
 
 @nb.njit(cache=True, parallel=True)
-def kick(v, L, w, nrm, force, torque, fbuf, tbuf, crange, spill_j, spill_f, nspill, m, madd, madd_z, inv_a, inv_d,
-         mobile, dt):
-    """Add the pair forces (spill lists first, then the chunks in order over their windows), then the second
-    half kick."""
-    h = 0.5 * dt
+def gather(force, torque, fbuf, tbuf, crange, spill_j, spill_f, nspill):
+    """force/torque += the pair forces: the spill lists first, then the chunks in order over their windows."""
     nch = fbuf.shape[0]
     add_spills(force, torque, spill_j, spill_f, nspill)
-    for i in nb.prange(v.shape[0]):
-        inv = mobile[i, 0] / (m[i] + madd[i])
-        inv_z = mobile[i, 0] / (m[i] + madd[i] + madd_z[i])
-        spin = h * mobile[i, 1]
+    for i in nb.prange(force.shape[0]):
         for b in range(3):
             f = force[i, b]
             t = torque[i, b]
@@ -147,8 +139,32 @@ def kick(v, L, w, nrm, force, torque, fbuf, tbuf, crange, spill_j, spill_f, nspi
                     t += tbuf[c, i, b]
             force[i, b] = f
             torque[i, b] = t
-            v[i, b] = _flush(v[i, b] + h * f * (inv_z if b == 2 else inv))
-            L[i, b] = _flush(L[i, b] + spin * t)
+
+
+@nb.njit(cache=True, inline="always")
+def _half_kick(v, L, force, torque, m, madd, madd_z, az, coupled, mobile, h, i):
+    """Half a kick of floe i: v += h F/(m + m_a), vertically h F/(m + m_a + m_az) or h az[i] where coupled[i];
+    L += h T (mobile[i] = (translation, rotation) multipliers)."""
+    inv = mobile[i, 0] / (m[i] + madd[i])
+    inv_z = mobile[i, 0] / (m[i] + madd[i] + madd_z[i])
+    spin = h * mobile[i, 1]
+    for b in range(3):
+        if b < 2:
+            dv = h * force[i, b] * inv
+        elif coupled[i]:
+            dv = h * az[i] * mobile[i, 0]
+        else:
+            dv = h * force[i, b] * inv_z
+        v[i, b] = _flush(v[i, b] + dv)
+        L[i, b] = _flush(L[i, b] + spin * torque[i, b])
+
+
+@nb.njit(cache=True, parallel=True)
+def kick(v, L, w, nrm, force, torque, m, madd, madd_z, az, coupled, inv_a, inv_d, mobile, dt):
+    """The second half kick, from the forces gathered (gather) and the coupled vertical accelerations az."""
+    h = 0.5 * dt
+    for i in nb.prange(v.shape[0]):
+        _half_kick(v, L, force, torque, m, madd, madd_z, az, coupled, mobile, h, i)
         _omega(L, nrm, i, inv_a[i], inv_d[i], w)
 
 

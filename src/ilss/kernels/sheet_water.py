@@ -1,0 +1,147 @@
+"""The water under bonded ice as one potential flow: the heave added-mass matrix and its products.
+
+Deep water under a surface held flat (a rigid lid) except where the elements move: an element i of wetted plan
+area A_i accelerating vertically by a_i is a source sheet on the lid, and the pressure it makes under element j is
+rho_w a_i A_i / (2 pi r_ij) (the half-space Green's function of Laplace's equation, 1/(2 pi r); in Fourier
+rho_w/|k| per unit area, the added mass of the flexural-gravity relation, Squire et al. 1996). So the vertical
+added mass is the matrix
+
+    M_a = rho_w K,   K_ii = (8/3) a_i^3,   K_ij = s_i s_j A_i A_j <1/r>_ij / (2 pi)      [m^3]
+
+with a_i = sqrt(A_i/pi): the diagonal is the piston in a baffle (Lamb 1932, §108), also a disk deep in unbounded
+fluid; <1/r>_ij is the mean inverse horizontal distance between the two disks (the minimum image on periodic
+axes), by a 7-point rule on each within two diameters, where the disks of neighbouring cells overlap (point
+sources there would miss 0.15 d of the hexagonal lattice's 0.595 d of added mass per unit area, a tenth of the
+sheet's added mass at wavelengths of 8 d), and by the disks' expansion 1/r (1 + (a_i^2 + a_j^2)/(8 r^2)) beyond.
+s_i in [0, 1] takes an element off the lid as its top sinks below the surface: a piece pushed under the hull is a
+dipole, not a source, and keeps only its own added mass.
+"""
+
+import math
+
+import numba as nb
+import numpy as np
+
+from .hydro import wave_state
+
+
+#: a disk's area as 7 points (a rule exact to the disk's second moments): the centre, weight 1/4, and 6 points at
+#: sqrt(2/3) of the radius, 1/8 each
+_RING = math.sqrt(2.0 / 3.0)
+_COS = np.cos(np.arange(6) * math.pi / 3.0)
+_SIN = np.sin(np.arange(6) * math.pi / 3.0)
+
+
+@nb.njit(cache=True)
+def _near(dx, dy, ai, aj):
+    """The mean of 1/r between two disks of radii ai, aj whose centres are (dx, dy) apart, by the 7-point rule on
+    each (the points' distances at least 0.1 (ai + aj), for disks piled up) [1/m]."""
+    floor = 0.1 * (ai + aj)
+    total = 0.0
+    for p in range(7):
+        wp = 0.25 if p == 0 else 0.125
+        px = 0.0 if p == 0 else _RING * ai * _COS[p - 1]
+        py = 0.0 if p == 0 else _RING * ai * _SIN[p - 1]
+        for q in range(7):
+            wq = 0.25 if q == 0 else 0.125
+            qx = 0.0 if q == 0 else _RING * aj * _COS[q - 1]
+            qy = 0.0 if q == 0 else _RING * aj * _SIN[q - 1]
+            ex = dx + px - qx
+            ey = dy + py - qy
+            total += wp * wq / max(math.sqrt(ex * ex + ey * ey), floor)
+    return total
+
+
+@nb.njit(cache=True, inline="always")
+def _coupling(x, wet, s, i, j, box, periodic):
+    """K_ij [m^3] for i != j: within two diameters by the 7-point rule, further out the two disks' expansion
+    1/r (1 + (a_i^2 + a_j^2)/(8 r^2))."""
+    if s[i] == 0.0 or s[j] == 0.0:
+        return 0.0
+    dx = x[i, 0] - x[j, 0]
+    dy = x[i, 1] - x[j, 1]
+    if periodic[0]:
+        dx -= box[0] * np.rint(dx / box[0])
+    if periodic[1]:
+        dy -= box[1] * np.rint(dy / box[1])
+    ai = math.sqrt(wet[i] / math.pi)
+    aj = math.sqrt(wet[j] / math.pi)
+    r = math.sqrt(dx * dx + dy * dy)
+    if r < 2.0 * (ai + aj):
+        mean = _near(dx, dy, ai, aj)
+    else:
+        mean = (1.0 + (ai * ai + aj * aj) / (8.0 * r * r)) / r
+    return s[i] * s[j] * wet[i] * wet[j] * mean / (2.0 * math.pi)
+
+
+@nb.njit(cache=True, parallel=True)
+def mass_rows(rows, idx, x, wet, s, mass, rho_w, box, periodic, out):
+    """out[k] = row rows[k] of diag(mass) + rho_w K over the elements idx (out (len(rows), n), mass (n,) [kg])
+    [kg]."""
+    n = idx.shape[0]
+    for k in nb.prange(rows.shape[0]):
+        p = rows[k]
+        i = idx[p]
+        for q in range(n):
+            if q == p:
+                a = math.sqrt(wet[i] / math.pi)
+                out[k, q] = mass[p] + rho_w * 8.0 / 3.0 * a * a * a
+            else:
+                out[k, q] = rho_w * _coupling(x, wet, s, i, idx[q], box, periodic)
+
+
+@nb.njit(cache=True, parallel=True, fastmath=True)
+def accelerations(inverse, idx, force, az):
+    """az[idx] = inverse @ force[idx, 2]: the vertical accelerations of the coupled elements [m/s^2]."""
+    n = idx.shape[0]
+    fz = np.empty(n, dtype=np.float32)
+    for q in range(n):
+        fz[q] = force[idx[q], 2]
+    for p in nb.prange(n):
+        acc = np.float32(0.0)
+        row = inverse[p]
+        for q in range(n):
+            acc += row[q] * fz[q]
+        az[idx[p]] = acc
+
+
+@nb.njit(cache=True)
+def drift_since(idx, x, x_ref):
+    """The mean displacement of the elements idx since x_ref (their rows) [m]."""
+    n = idx.shape[0]
+    mean = np.zeros(3)
+    for p in range(n):
+        for b in range(3):
+            mean[b] += (x[idx[p], b] - x_ref[idx[p], b]) / n
+    return mean
+
+
+@nb.njit(cache=True, parallel=True)
+def displacement(idx, x, x_ref, drift, out):
+    """out[p] = |x - x_ref - drift| of element idx[p] [m] (K does not change when they all drift together; no
+    minimum image: used against a small threshold)."""
+    for p in nb.prange(idx.shape[0]):
+        i = idx[p]
+        d = 0.0
+        for b in range(3):
+            d += (x[i, b] - x_ref[i, b] - drift[b]) ** 2
+        out[p] = math.sqrt(d)
+
+
+@nb.njit(cache=True, parallel=True)
+def add_water_inertia(idx, x, wet, s, rho_w, box, periodic, water_a, t, amp, k, omega, cdir, sdir, depth, force):
+    """force[idx, 2] += rho_w (K a_w)_i: the water's vertical acceleration a_w (the waves' at the centre plus
+    water_a[:, 2], the flow's) carries the added mass with it, as in the Morison form [N]."""
+    n = idx.shape[0]
+    aw = np.empty(n)
+    for p in nb.prange(n):
+        i = idx[p]
+        aw[p] = wave_state(x[i, 0], x[i, 1], x[i, 2], t, amp, k, omega, cdir, sdir, depth)[6] + water_a[i, 2]
+    for p in nb.prange(n):
+        i = idx[p]
+        a = math.sqrt(wet[i] / math.pi)
+        f = 8.0 / 3.0 * a * a * a * aw[p]
+        for q in range(n):
+            if q != p:
+                f += _coupling(x, wet, s, i, idx[q], box, periodic) * aw[q]
+        force[i, 2] += rho_w * f

@@ -1,0 +1,137 @@
+"""The water under bonded ice coupled over the whole sheet (hydro.sheet_heave_model = "coupled").
+
+Vertically the elements of a bonded field move as (M + rho_w K) a_z = F_z, K the added-mass matrix of the rigid
+lid (kernels/sheet_water.py, docs/physics.md §6.7): an element pushed on its own carries the water of its own
+disk, a bowl l wide the water of the bowl, and the pieces the sheet breaks into keep pushing on each other
+through the water. The inverse of M + rho_w K is formed once and kept: an element that has moved by more than
+REFRESH of its diameter (less the mean drift of them all) or whose wetted area, share of the lid or mass has
+changed by more than REFRESH has its row and column replaced, and the inverse follows by the Woodbury identity
+(Hager 1989, "Updating the inverse of a matrix", SIAM Review 31), in n^2 k for k such elements instead of the n^3
+of a new inverse; every step then costs one product of the inverse with the vertical forces.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels import sheet_water as kwater
+from .scenario import ScenarioError
+
+#: an element's row is renewed when it has moved by this fraction of its diameter, or its wetted area, share of the
+#: lid or mass has changed by this fraction [-]
+REFRESH = 0.1
+#: the most elements the matrix takes (its inverse is kept in double and single precision: 1.2 GB for 10 000)
+MAX_ELEMENTS = 10_000
+
+
+class SheetWater:
+    """The coupled heave added mass of the elements of bonded fields that are free to move vertically."""
+
+    def __init__(self, sim, heaving: np.ndarray):
+        """heaving: which elements carry the water under the sheet (those of bonded fields)."""
+        self.heaving = heaving
+        self.rho_w = sim.scenario.water.density_kg_m3
+        self.plan = sim.vol / (2 * sim.r)  # plan area of each element [m^2]
+        self.size = 2 * np.sqrt(self.plan / math.pi)
+        self.idx = np.zeros(0, dtype=np.int64)
+        self.inverse = np.zeros((0, 0), dtype=np.float32)
+        self.builds = 0  # inverses formed
+        self.updates = 0  # low-rank updates of it
+        self._stale = True
+        self._check_size(sim)
+
+    def _check_size(self, sim) -> None:
+        n = int(np.count_nonzero(self.heaving & (sim.mobile[:, 0] > 0)))
+        if n > MAX_ELEMENTS:
+            raise ScenarioError(
+                f"hydro.sheet_heave_model = 'coupled': {n} elements of bonded ice are free to move, above the "
+                f"{MAX_ELEMENTS} its matrix can take; allowed: fewer (coarser ice.level.element_diameter_m or a "
+                f"smaller ice.region) or sheet_heave_model = 'local'")
+
+    def invalidate(self) -> None:
+        """Form a new inverse before the next product (the held elements changed)."""
+        self._stale = True
+
+    def _state(self, sim):
+        """(wetted plan area [m^2], share of the lid s [-], mass m + m_a [kg]) of every element: A_wet = A min(1,
+        2 V_sub/V) as for the drag (§6.2); s falls from 1 to 0 as the top of the element sinks from the surface to
+        its radius below it."""
+        wet = self.plan * np.minimum(1.0, 2.0 * sim.vsub / sim.vol)
+        top = sim.x[:, 2] + sim.r
+        s = np.clip(1.0 + np.minimum(top, 0.0) / (0.5 * self.size), 0.0, 1.0)
+        return wet, s, sim.m + sim.madd
+
+    def _rows(self, rows: np.ndarray, sim) -> np.ndarray:
+        """Rows `rows` (positions in idx) of M + rho_w K at the state the inverse holds [kg]."""
+        out = np.empty((len(rows), len(self.idx)))
+        kwater.mass_rows(rows, self.idx, self.x_ref, self.wet, self.s, self.mass[self.idx], self.rho_w, sim.box,
+                         sim.periodic, out)
+        return out
+
+    def _build(self, sim) -> None:
+        self._check_size(sim)
+        self.idx = np.flatnonzero(self.heaving & (sim.mobile[:, 0] > 0)).astype(np.int64)
+        sim.coupled[:] = False
+        sim.coupled[self.idx] = True
+        self.wet, self.s, self.mass = self._state(sim)
+        self.x_ref = sim.x.copy()
+        n = len(self.idx)
+        matrix = self._rows(np.arange(n), sim)
+        self.exact = np.linalg.inv(matrix) if n else matrix
+        self._renewed = 0
+        self.builds += 1
+        self._stale = False
+        self._fresh = True
+
+    def _renew(self, sim) -> None:
+        """Replace the rows and columns of the elements that changed, and the inverse by the Woodbury identity:
+        with D their new rows less the old (D's block on themselves halved), M' = M + U W U^T, U = [P, D^T],
+        W = [[0, I], [I, 0]], so M'^-1 = B - B U (W + U^T B U)^-1 U^T B (B = M^-1, P picks their columns)."""
+        idx = self.idx
+        drift = kwater.drift_since(idx, sim.x, self.x_ref)
+        moved = np.empty(len(idx))
+        kwater.displacement(idx, sim.x, self.x_ref, drift, moved)
+        wet, s, mass = self._state(sim)
+        change = (np.abs(wet[idx] - self.wet[idx]) / self.plan[idx] + np.abs(s[idx] - self.s[idx])
+                  + np.abs(mass[idx] / self.mass[idx] - 1.0))
+        rows = np.flatnonzero((moved > REFRESH * self.size[idx]) | (change > REFRESH))
+        if not len(rows):
+            return
+        if self._renewed + len(rows) > len(idx) // 2:  # a new inverse costs less than these updates
+            self._build(sim)
+            return
+        old = self._rows(rows, sim)
+        i = idx[rows]
+        self.x_ref[i] = sim.x[i] - drift
+        self.wet[i], self.s[i], self.mass[i] = wet[i], s[i], mass[i]
+        d = self._rows(rows, sim) - old
+        d[:, rows] *= 0.5
+        b = self.exact
+        bu = np.hstack([b[:, rows], b @ d.T])
+        k = len(rows)
+        w = np.zeros((2 * k, 2 * k))
+        w[:k, k:] = w[k:, :k] = np.eye(k)
+        u_bu = np.vstack([bu[rows], d @ bu])
+        b -= bu @ np.linalg.solve(w + u_bu, bu.T)
+        self._renewed += k
+        self.updates += 1
+        self._fresh = True
+
+    def accelerate(self, sim) -> None:
+        """sim.az = the vertical accelerations of the coupled elements from the total forces in sim.force
+        (the water's own acceleration first adds its added-mass force)."""
+        if self._stale:
+            self._build(sim)
+        else:
+            self._renew(sim)
+        if self._fresh:
+            # single precision halves the memory that each step's product reads; the accelerations keep 7 digits
+            self.inverse = self.exact.astype(np.float32)
+            self._fresh = False
+        if sim.wave_amp > 0 or sim.flows:
+            kwater.add_water_inertia(self.idx, sim.x, self.wet, self.s, self.rho_w, sim.box, sim.periodic,
+                                     sim.water_a, sim.time, sim.wave_amp, sim.wave_k, sim.wave_omega,
+                                     sim.wave_dir[0], sim.wave_dir[1], sim.scenario.water.depth_m, sim.force)
+        kwater.accelerations(self.inverse, self.idx, sim.force, sim.az)

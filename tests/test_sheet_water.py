@@ -1,0 +1,127 @@
+"""The water under bonded ice coupled over the whole sheet (hydro.sheet_heave_model = "coupled"): the added mass
+of a bending sheet against the flexural-gravity relation, a rigid floe against the piston in a baffle, the
+water's own acceleration, and the limits."""
+
+import math
+
+import numpy as np
+import pytest
+from test_bonds import _heave_period, _heaving_sheet
+
+from ilss import sheet_water
+from ilss.kernels import sheet_water as kwater
+from ilss.scenario import ScenarioError, scenario_from_dict
+from ilss.simulation import Simulation
+
+RHO_I, RHO_W = 920.0, 1025.0
+
+
+def _sheet(model, half=32.0, d=2.0, h=1.0):
+    """A free square sheet 2 half wide of elements d wide in calm water, at rest at its draft, without drag or
+    added-mass coefficient."""
+    return Simulation(scenario_from_dict({
+        "domain": {"x_min": -2 * half, "x_max": 2 * half, "y_min": -2 * half, "y_max": 2 * half,
+                   "periodic_x": False, "periodic_y": False},
+        "ice": {"field": "level", "thickness_m": h, "level": {"element_diameter_m": d},
+                "region": {"x_min": -half, "x_max": half, "y_min": -half, "y_max": half}},
+        "hydro": {"form_drag": 0.0, "skin_drag": 0.0, "heave_drag": 0.0, "drag_moment": 0.0, "added_mass": 0.0,
+                  "sheet_heave_model": model},
+        "time": {"duration_s": 10.0}}))
+
+
+@pytest.mark.parametrize("wavelength", [16.0, 32.0])
+def test_a_bending_sheet_carries_rho_w_over_k(wavelength):
+    """A pressure cos(k x) on a floating sheet at rest accelerates it by p/(rho_i h + rho_w/k): linear potential
+    flow under a plate on deep water adds rho_w/k per unit area (the flexural-gravity relation, Squire et al.
+    1996), 2.6 and 5.1 t/m^2 here against the ice's 0.92. Away from the sheet's edges (the middle half) to within
+    5 % (measured 1.020 and 0.998 of it: the sheet is 64 m wide, and 8 and 16 elements span a wave); the local model
+    gives every element the bowl of l whatever the wave, and reaches 0.44 and 0.76 of it."""
+    k = 2 * math.pi / wavelength
+    expect = 1.0 / (RHO_I * 1.0 + RHO_W / k)
+    for model, close in (("coupled", True), ("local", False)):
+        sim = _sheet(model)
+        plan = sim.vol / (2 * sim.r)
+        pattern = np.cos(k * sim.x[:, 0])
+        sim.applied_force = np.zeros((sim.n, 3))
+        sim.applied_force[:, 2] = 1000.0 * plan * pattern
+        sim.refresh_forces()
+        accel = sim.az if model == "coupled" else sim.force[:, 2] / (sim.m + sim.madd + sim.madd_z)
+        mid = (np.abs(sim.x[:, :2]) < 16.0).all(axis=1) & (np.abs(pattern) > 0.9)
+        ratio = float(np.median(accel[mid] / (1000.0 * pattern[mid])) / expect)
+        assert (ratio == pytest.approx(1.0, rel=0.05)) == close, (model, ratio)
+
+
+def test_a_rigid_floe_heaves_with_the_piston_in_a_baffle():
+    """A small floe (6 m, smaller than l) heaving as one body in the coupled water carries (8/3) rho_w a^3, the
+    piston in a baffle of its area (Lamb 1932, §108): its period grows by sqrt(1 + (8/3) rho_w a^3/m) = 2.589 to
+    within 3 % (measured 2.534: its 33 elements cover a hexagonal patch, not a disk, and the 7-point rule's sum
+    over them is 2 % short of the uniform disk's)."""
+    bare = _heave_period(_heaving_sheet(False), 8.0)
+    sim = _heaving_sheet(True, model="coupled")
+    plan = sim.vol / (2 * sim.r)
+    a = math.sqrt(plan.sum() / math.pi)
+    piston = math.sqrt(1 + 8 / 3 * RHO_W * a**3 / (RHO_I * 0.5 * plan.sum()))
+    assert _heave_period(sim, 14.0) / bare == pytest.approx(piston, rel=0.03)
+    assert not sim.madd_z.any()  # the local added mass is off
+
+
+def test_the_water_accelerating_carries_its_added_mass():
+    """With the water accelerating vertically (waves, the flow round a structure), each coupled element gets
+    rho_w (K a_w)_i, K the same matrix that the accelerations invert (its rows less the masses)."""
+    sim = _sheet("coupled", half=8.0)
+    water = sim.sheet_water
+    idx = water.idx
+    n = len(idx)
+    matrix = np.empty((n, n))
+    kwater.mass_rows(np.arange(n), idx, sim.x, water.wet, water.s, np.zeros(n), RHO_W, sim.box, sim.periodic,
+                     matrix)
+    rng = np.random.default_rng(3)
+    water_a = np.zeros((sim.n, 3))
+    water_a[:, 2] = rng.normal(size=sim.n)
+    force = np.zeros((sim.n, 3))
+    kwater.add_water_inertia(idx, sim.x, water.wet, water.s, RHO_W, sim.box, sim.periodic, water_a, 0.0, 0.0, 1.0,
+                             1.0, 1.0, 0.0, -1.0, force)
+    assert force[idx, 2] == pytest.approx(matrix @ water_a[idx, 2], rel=1e-12)
+
+
+def test_a_submerged_element_leaves_the_lid():
+    """An element whose top sinks below the surface by its radius keeps only its own added mass (a dipole in the
+    water, not a source on the lid): its couplings vanish, its diagonal stays (8/3) rho_w a^3 + its mass."""
+    sim = _sheet("coupled", half=4.0)
+    water = sim.sheet_water
+    sink = 0
+    sim.x[sink, 2] -= 3.0
+    sim.refresh_forces()
+    matrix = water._rows(np.arange(len(water.idx)), sim)
+    p = int(np.flatnonzero(water.idx == sink)[0])
+    a = math.sqrt(water.wet[sink] / math.pi)
+    assert water.s[sink] == 0.0
+    assert np.count_nonzero(matrix[p]) == 1
+    assert matrix[p, p] == pytest.approx(sim.m[sink] + sim.madd[sink] + 8 / 3 * RHO_W * a**3, rel=1e-12)
+
+
+def test_the_coupled_water_takes_the_rigid_lid_and_a_bounded_sheet(monkeypatch):
+    """Open water round each floe belongs to the local model; a sheet too large for the matrix is refused with
+    what to change."""
+    with pytest.raises(ScenarioError, match="sheet_heave_surface must be 'ice'"):
+        scenario_from_dict({"hydro": {"sheet_heave_model": "coupled", "sheet_heave_surface": "open_water"}})
+    monkeypatch.setattr(sheet_water, "MAX_ELEMENTS", 10)
+    with pytest.raises(ScenarioError, match="sheet_heave_model = 'local'"):
+        _sheet("coupled", half=4.0)
+
+
+def test_the_inverse_follows_the_elements_that_move():
+    """When a few elements move or sink, their rows of M + rho_w K are replaced and the inverse updated by the
+    Woodbury identity: it equals the inverse of the matrix formed anew at the new state to 1e-9, without a new
+    inversion."""
+    sim = _sheet("coupled", half=6.0)
+    water = sim.sheet_water
+    sim.x[[0, 5], 0] += 0.5
+    sim.x[7, 2] -= 0.6
+    sim.refresh_forces()
+    assert (water.builds, water.updates) == (1, 1)
+    fresh = np.linalg.inv(water._rows(np.arange(len(water.idx)), sim))
+    assert water.exact == pytest.approx(fresh, rel=1e-9, abs=1e-9 * np.abs(fresh).max())
+    sim.x[:, 0] += 3.0  # all of them drifting together: nothing to renew
+    sim.refresh_forces()
+    assert (water.builds, water.updates) == (1, 1)
