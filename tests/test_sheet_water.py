@@ -101,8 +101,10 @@ def test_a_submerged_element_leaves_the_lid():
 
 
 def test_the_coupled_water_takes_the_rigid_lid_and_a_bounded_sheet(monkeypatch):
-    """Open water round each floe belongs to the local model; a sheet too large for the matrix is refused with
-    what to change."""
+    """Open water round each floe belongs to the local model (which it picks unless the coupled one is asked for);
+    a sheet too large for the matrix is refused with what to change."""
+    assert scenario_from_dict({}).hydro.sheet_heave_model == "coupled"
+    assert scenario_from_dict({"hydro": {"sheet_heave_surface": "open_water"}}).hydro.sheet_heave_model == "local"
     with pytest.raises(ScenarioError, match="sheet_heave_surface must be 'ice'"):
         scenario_from_dict({"hydro": {"sheet_heave_model": "coupled", "sheet_heave_surface": "open_water"}})
     monkeypatch.setattr(sheet_water, "MAX_ELEMENTS", 10)

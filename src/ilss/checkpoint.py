@@ -15,9 +15,11 @@ from __future__ import annotations
 
 import json
 import os
+import tomllib
 from pathlib import Path
 
 import numpy as np
+import tomli_w
 
 from .floes import FloeSet
 from .mesh import TriMesh
@@ -86,18 +88,22 @@ def load_checkpoint(path, threads: int | None = None):
     with np.load(Path(path)) as npz:
         data = {k: npz[k] for k in npz.files}
     meta = json.loads(data.pop("meta").tobytes().decode())
-    scenario = parse_scenario(meta["scenario"], f"{path} (scenario)")
+    text = meta["scenario"]
+    if "sheet_heave_model" not in text:  # from before the coupled water: each element's own heave added mass
+        data_toml = tomllib.loads(text)
+        data_toml.setdefault("hydro", {})["sheet_heave_model"] = "local"
+        text = tomli_w.dumps(data_toml)
+    scenario = parse_scenario(text, f"{path} (scenario)")
     sim_arrays = {k[4:]: v for k, v in data.items() if k.startswith("sim.")}
     st_arrays = {k[11:]: v for k, v in data.items() if k.startswith("structures.")}
     floes = FloeSet.from_arrays(sim_arrays["R"], sim_arrays["r"], meta["density"], sim_arrays["x"],
                                 sim_arrays["q"], sim_arrays["v"], sim_arrays["w"])
     floes.bonds, floes.bond_width = sim_arrays["bond_pairs"], sim_arrays["bond_width"]
+    floes.fixed = sim_arrays["mobile"][:, 0] == 0  # so the coupled water is formed without them, as when saved
     if "cell_area" in sim_arrays:
         floes.cell_area = sim_arrays["cell_area"]
     elif scenario.ice.field != "floes":  # from before the cells: its elements carry their own volume, and it says so
         scenario.ice.level.ice_per_cell = False
-    if "sheet_heave_model" not in meta["scenario"]:  # from before the coupled water: each element's own added mass
-        scenario.hydro.sheet_heave_model = "local"
     bond_arrays = {k[6:]: v for k, v in data.items() if k.startswith("bonds.")}
     bodies = []
     for k, st in enumerate(scenario.structures):

@@ -309,7 +309,8 @@ class Hydro(_Section):
         "water; its matrix holds n^2 numbers for the n elements free to move (at most 10 000). 'local': each "
         "element carries rho_w A L_a, L_a = c min(a, l), a the radius of its floe's area, l the sheet's "
         "characteristic length, c set by sheet_heave_surface; cheaper, but too heavy for an element pushed on its "
-        "own and too light for a swell longer than l."
+        "own and too light for a swell longer than l. Default: 'coupled', or 'local' where sheet_heave_surface is "
+        "'open_water'."
     )
     structure_flow: bool = Field(
         False, description="Water flows round the structures (potential flow of the double body, docs/physics.md "
@@ -319,7 +320,10 @@ class Hydro(_Section):
 
     @model_validator(mode="after")
     def _lid(self) -> Hydro:
-        if self.sheet_heave_added_mass and self.sheet_heave_model == "coupled" and self.sheet_heave_surface != "ice":
+        if self.sheet_heave_surface == "open_water" and "sheet_heave_model" not in self.model_fields_set:
+            self.sheet_heave_model = "local"  # open water round each floe is the local model's
+        elif self.sheet_heave_added_mass and self.sheet_heave_model == "coupled" and \
+                self.sheet_heave_surface != "ice":
             raise ValueError("sheet_heave_model = 'coupled' takes the rigid lid: sheet_heave_surface must be 'ice' "
                              "(open water round each floe applies to sheet_heave_model = 'local')")
         return self

@@ -90,9 +90,9 @@ class SheetWater:
         with D their new rows less the old (D's block on themselves halved), M' = M + U W U^T, U = [P, D^T],
         W = [[0, I], [I, 0]], so M'^-1 = B - B U (W + U^T B U)^-1 U^T B (B = M^-1, P picks their columns)."""
         idx = self.idx
-        drift = kwater.drift_since(idx, sim.x, self.x_ref)
+        drift = kwater.drift_since(idx, sim.x, self.x_ref, sim.box, sim.periodic)
         moved = np.empty(len(idx))
-        kwater.displacement(idx, sim.x, self.x_ref, drift, moved)
+        kwater.displacement(idx, sim.x, self.x_ref, drift, sim.box, sim.periodic, moved)
         wet, s, mass = self._state(sim)
         change = (np.abs(wet[idx] - self.wet[idx]) / self.plan[idx] + np.abs(s[idx] - self.s[idx])
                   + np.abs(mass[idx] / self.mass[idx] - 1.0))

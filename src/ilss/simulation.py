@@ -271,8 +271,8 @@ class Simulation:
         for k, held in enumerate((translation, rotation)):
             if held:
                 self.mobile[floes, k] = 0.0
-        if self.sheet_water is not None:
-            self.sheet_water.invalidate()
+        if self.sheet_water is not None and translation:
+            self.sheet_water.invalidate()  # refresh_forces() then solves the accelerations without them
 
     def _set_angular_momentum(self, w):
         """L = I_w w with I_w = I_d 1 + (I_a - I_d) n n^T."""

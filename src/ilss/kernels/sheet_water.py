@@ -56,7 +56,7 @@ def _near(dx, dy, ai, aj):
 def _coupling(x, wet, s, i, j, box, periodic):
     """K_ij [m^3] for i != j: within two diameters by the 7-point rule, further out the two disks' expansion
     1/r (1 + (a_i^2 + a_j^2)/(8 r^2))."""
-    if s[i] == 0.0 or s[j] == 0.0:
+    if s[i] * s[j] * wet[i] * wet[j] == 0.0:
         return 0.0
     dx = x[i, 0] - x[j, 0]
     dy = x[i, 1] - x[j, 1]
@@ -105,26 +105,34 @@ def accelerations(inverse, idx, force, az):
         az[idx[p]] = acc
 
 
+@nb.njit(cache=True, inline="always")
+def _moved(x, x_ref, i, b, box, periodic):
+    """Component b of element i's displacement since x_ref, the minimum image on periodic axes [m]."""
+    d = x[i, b] - x_ref[i, b]
+    if b < 2 and periodic[b]:
+        d -= box[b] * np.rint(d / box[b])
+    return d
+
+
 @nb.njit(cache=True)
-def drift_since(idx, x, x_ref):
+def drift_since(idx, x, x_ref, box, periodic):
     """The mean displacement of the elements idx since x_ref (their rows) [m]."""
     n = idx.shape[0]
     mean = np.zeros(3)
     for p in range(n):
         for b in range(3):
-            mean[b] += (x[idx[p], b] - x_ref[idx[p], b]) / n
+            mean[b] += _moved(x, x_ref, idx[p], b, box, periodic) / n
     return mean
 
 
 @nb.njit(cache=True, parallel=True)
-def displacement(idx, x, x_ref, drift, out):
-    """out[p] = |x - x_ref - drift| of element idx[p] [m] (K does not change when they all drift together; no
-    minimum image: used against a small threshold)."""
+def displacement(idx, x, x_ref, drift, box, periodic, out):
+    """out[p] = |x - x_ref - drift| of element idx[p] [m] (K does not change when they all drift together)."""
     for p in nb.prange(idx.shape[0]):
         i = idx[p]
         d = 0.0
         for b in range(3):
-            d += (x[i, b] - x_ref[i, b] - drift[b]) ** 2
+            d += (_moved(x, x_ref, i, b, box, periodic) - drift[b]) ** 2
         out[p] = math.sqrt(d)
 
 
