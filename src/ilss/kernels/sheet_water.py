@@ -32,6 +32,21 @@ _COS = np.cos(np.arange(6) * math.pi / 3.0)
 _SIN = np.sin(np.arange(6) * math.pi / 3.0)
 
 
+@nb.njit(cache=True, inline="always")
+def _wrap(d, b, box, periodic):
+    """The minimum image of a difference d along axis b (unchanged on a non-periodic or vertical axis) [m]."""
+    if b < 2 and periodic[b]:
+        return d - box[b] * np.rint(d / box[b])
+    return d
+
+
+@nb.njit(cache=True, inline="always")
+def _piston(wet, i):
+    """K_ii = (8/3) a^3, a = sqrt(A_wet/pi): the piston in a baffle [m^3]."""
+    a = math.sqrt(wet[i] / math.pi)
+    return 8.0 / 3.0 * a * a * a
+
+
 @nb.njit(cache=True)
 def _near(dx, dy, ai, aj):
     """The mean of 1/r between two disks of radii ai, aj whose centres are (dx, dy) apart, by the 7-point rule on
@@ -58,12 +73,8 @@ def _coupling(x, wet, s, i, j, box, periodic):
     1/r (1 + (a_i^2 + a_j^2)/(8 r^2))."""
     if s[i] * s[j] * wet[i] * wet[j] == 0.0:
         return 0.0
-    dx = x[i, 0] - x[j, 0]
-    dy = x[i, 1] - x[j, 1]
-    if periodic[0]:
-        dx -= box[0] * np.rint(dx / box[0])
-    if periodic[1]:
-        dy -= box[1] * np.rint(dy / box[1])
+    dx = _wrap(x[i, 0] - x[j, 0], 0, box, periodic)
+    dy = _wrap(x[i, 1] - x[j, 1], 1, box, periodic)
     ai = math.sqrt(wet[i] / math.pi)
     aj = math.sqrt(wet[j] / math.pi)
     r = math.sqrt(dx * dx + dy * dy)
@@ -84,8 +95,7 @@ def mass_rows(rows, idx, x, wet, s, mass, rho_w, box, periodic, out):
         i = idx[p]
         for q in range(n):
             if q == p:
-                a = math.sqrt(wet[i] / math.pi)
-                out[k, q] = mass[p] + rho_w * 8.0 / 3.0 * a * a * a
+                out[k, q] = mass[p] + rho_w * _piston(wet, i)
             else:
                 out[k, q] = rho_w * _coupling(x, wet, s, i, idx[q], box, periodic)
 
@@ -105,15 +115,6 @@ def accelerations(inverse, idx, force, az):
         az[idx[p]] = acc
 
 
-@nb.njit(cache=True, inline="always")
-def _moved(x, x_ref, i, b, box, periodic):
-    """Component b of element i's displacement since x_ref, the minimum image on periodic axes [m]."""
-    d = x[i, b] - x_ref[i, b]
-    if b < 2 and periodic[b]:
-        d -= box[b] * np.rint(d / box[b])
-    return d
-
-
 @nb.njit(cache=True)
 def drift_since(idx, x, x_ref, box, periodic):
     """The mean displacement of the elements idx since x_ref (their rows) [m]."""
@@ -121,7 +122,7 @@ def drift_since(idx, x, x_ref, box, periodic):
     mean = np.zeros(3)
     for p in range(n):
         for b in range(3):
-            mean[b] += _moved(x, x_ref, idx[p], b, box, periodic) / n
+            mean[b] += _wrap(x[idx[p], b] - x_ref[idx[p], b], b, box, periodic) / n
     return mean
 
 
@@ -132,7 +133,7 @@ def displacement(idx, x, x_ref, drift, box, periodic, out):
         i = idx[p]
         d = 0.0
         for b in range(3):
-            d += (_moved(x, x_ref, i, b, box, periodic) - drift[b]) ** 2
+            d += (_wrap(x[i, b] - x_ref[i, b], b, box, periodic) - drift[b]) ** 2
         out[p] = math.sqrt(d)
 
 
@@ -147,8 +148,7 @@ def add_water_inertia(idx, x, wet, s, rho_w, box, periodic, water_a, t, amp, k, 
         aw[p] = wave_state(x[i, 0], x[i, 1], x[i, 2], t, amp, k, omega, cdir, sdir, depth)[6] + water_a[i, 2]
     for p in nb.prange(n):
         i = idx[p]
-        a = math.sqrt(wet[i] / math.pi)
-        f = 8.0 / 3.0 * a * a * a * aw[p]
+        f = _piston(wet, i) * aw[p]
         for q in range(n):
             if q != p:
                 f += _coupling(x, wet, s, i, idx[q], box, periodic) * aw[q]
