@@ -1,6 +1,6 @@
 """The water under bonded ice coupled over the whole sheet (hydro.sheet_heave_model = "coupled"): the added mass
 of a bending sheet against the flexural-gravity relation, a rigid floe against the piston in a baffle, the
-water's own acceleration, and the limits."""
+water's own acceleration (algebraically, and a rigid sheet heaving in a long wave), and the limits."""
 
 import math
 
@@ -9,7 +9,6 @@ import pytest
 from test_bonds import _heave_period, _heaving_sheet
 
 from ilss import sheet_water
-from ilss.kernels import sheet_water as kwater
 from ilss.scenario import ScenarioError, scenario_from_dict
 from ilss.simulation import Simulation
 
@@ -66,22 +65,25 @@ def test_a_rigid_floe_heaves_with_the_piston_in_a_baffle():
 
 
 def test_the_water_accelerating_carries_its_added_mass():
-    """With the water accelerating vertically (waves, the flow round a structure), each coupled element gets
-    rho_w (K a_w)_i, K the same matrix that the accelerations invert (its rows less the masses)."""
+    """With the water accelerating vertically by a_w (waves, the flow round a structure), the coupled elements
+    accelerate as (M + rho_w K) a = F + rho_w K a_w, K the matrix of the accelerations' inverse: solved here
+    directly, against the product a_w + (M + rho_w K)^-1 (F - M a_w) that each step makes (single precision)."""
     sim = _sheet("coupled", half=8.0)
     water = sim.sheet_water
     idx = water.idx
     n = len(idx)
-    matrix = np.empty((n, n))
-    kwater.mass_rows(np.arange(n), idx, sim.x, water.wet, water.s, np.zeros(n), RHO_W, sim.box, sim.periodic,
-                     matrix)
+    matrix = water._rows(np.arange(n), sim)
+    added = matrix - np.diag(water.mass[idx])  # rho_w K
     rng = np.random.default_rng(3)
-    water_a = np.zeros((sim.n, 3))
-    water_a[:, 2] = rng.normal(size=sim.n)
-    force = np.zeros((sim.n, 3))
-    kwater.add_water_inertia(idx, sim.x, water.wet, water.s, RHO_W, sim.box, sim.periodic, water_a, 0.0, 0.0, 1.0,
-                             1.0, 1.0, 0.0, -1.0, force)
-    assert force[idx, 2] == pytest.approx(matrix @ water_a[idx, 2], rel=1e-12)
+    sim.water_a[:, 2] = rng.normal(size=sim.n)  # as the flow round a structure would set it
+    sim.flows = [None]
+    force = rng.normal(size=(sim.n, 3)) * 1e4
+    sim.force[:] = force
+    water.accelerate(sim)
+    expected = np.linalg.solve(matrix, force[idx, 2] + added @ sim.water_a[idx, 2])
+    assert np.abs(sim.az[idx] - expected).max() < 1e-5 * np.abs(expected).max()
+    still = np.linalg.solve(matrix, force[idx, 2])
+    assert np.abs(expected - still).max() > 0.1 * np.abs(expected).max()  # the water's acceleration matters
 
 
 def test_a_submerged_element_leaves_the_lid():
@@ -127,3 +129,40 @@ def test_the_inverse_follows_the_elements_that_move():
     sim.x[:, 0] += 3.0  # all of them drifting together: nothing to renew
     sim.refresh_forces()
     assert (water.builds, water.updates) == (1, 1)
+
+
+def test_a_rigid_sheet_in_a_long_wave_heaves_with_the_water_that_it_carries():
+    """An unbreakable 6 m sheet (33 elements) in a 60 m Airy wave, started on its steady motion, heaves as the
+    oscillator (M + M_a) z'' = C (eta - z) + M_a eta'' with M_a = rho_w 1.K.1, its coupled added mass in heave,
+    and C = rho_w g A: Z/a = (C - M_a w^2)/(C - (M + M_a) w^2) = 1.068 here (the sheet is a tenth of the wave long),
+    to within 3 % (measured 1.069); were the water's own acceleration left out of the added mass it would be 1.45."""
+    sc = scenario_from_dict({
+        "domain": {"x_min": 0, "x_max": 20, "y_min": 0, "y_max": 20, "periodic_x": False, "periodic_y": False},
+        "ice": {"field": "level", "thickness_m": 0.5, "level": {"element_diameter_m": 1.0},
+                "region": {"x_min": 7, "x_max": 13, "y_min": 7, "y_max": 13}, "bonds": {"breakable": False}},
+        "water": {"depth_m": 50.0, "waves": {"height_m": 0.2, "length_m": 60.0}},
+        "hydro": {"form_drag": 0.0, "skin_drag": 0.0, "heave_drag": 0.0, "drag_moment": 0.0, "added_mass": 0.0,
+                  "sheet_heave_added_mass": True, "sheet_heave_model": "coupled"},
+        "time": {"duration_s": 12.0}})
+    sim = Simulation(sc)
+    water = sim.sheet_water
+    k, amp = 2 * math.pi / 60.0, 0.1
+    omega = math.sqrt(9.81 * k * math.tanh(k * 50.0))
+    stiffness = RHO_W * 9.81 * (sim.vol / (2 * sim.r)).sum()
+    added = (water._rows(np.arange(len(water.idx)), sim) - np.diag(water.mass[water.idx])).sum()
+    mass = sim.m.sum()
+    heave = amp * (stiffness - added * omega**2) / (stiffness - (mass + added) * omega**2)
+    level = sim.x[:, 2].mean()
+    phase = k * sim.x[:, 0]
+    sim.x[:, 2] += heave * np.cos(phase)  # on the steady motion: no free heave at the sheet's own period
+    sim.v[:, 2] = heave * omega * np.sin(phase)
+    sim.v[:, 0] = amp * omega * np.cos(phase)  # the orbital speed at the surface
+    sim.refresh_forces()
+    period = 2 * math.pi / omega
+    sim.step(int(0.25 * period / sim.dt))
+    z = []
+    for _ in range(int(1.5 * period / sim.dt)):
+        sim.step()
+        z.append(sim.x[:, 2].mean() - level)
+    assert 0.5 * (max(z) - min(z)) == pytest.approx(heave, rel=0.03)
+    assert amp * stiffness / (stiffness - (mass + added) * omega**2) > 1.3 * heave

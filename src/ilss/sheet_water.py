@@ -55,12 +55,10 @@ class SheetWater:
         self._stale = True
 
     def _state(self, sim):
-        """(wetted plan area [m^2], share of the lid s [-], mass m + m_a [kg]) of every element: A_wet = A min(1,
-        2 V_sub/V) as for the drag (§6.2); s falls from 1 to 0 as the top of the element sinks from the surface to
-        its radius below it."""
-        wet = self.plan * np.minimum(1.0, 2.0 * sim.vsub / sim.vol)
-        top = sim.x[:, 2] + sim.r
-        s = np.clip(1.0 + np.minimum(top, 0.0) / (0.5 * self.size), 0.0, 1.0)
+        """(wetted plan area [m^2], share of the lid [-], mass m + m_a [kg]) of every element; the first two only for
+        the coupled ones (kernels/sheet_water.lid_state)."""
+        wet, s = np.zeros(sim.n), np.zeros(sim.n)
+        kwater.lid_state(self.idx, sim.x, sim.r, sim.vsub, sim.vol, self.plan, self.size, wet, s)
         return wet, s, sim.m + sim.madd
 
     def _rows(self, rows: np.ndarray, sim) -> np.ndarray:
@@ -91,12 +89,11 @@ class SheetWater:
         W = [[0, I], [I, 0]], so M'^-1 = B - B U (W + U^T B U)^-1 U^T B (B = M^-1, P picks their columns)."""
         idx = self.idx
         drift = kwater.drift_since(idx, sim.x, self.x_ref, sim.box, sim.periodic)
-        moved = np.empty(len(idx))
-        kwater.displacement(idx, sim.x, self.x_ref, drift, sim.box, sim.periodic, moved)
         wet, s, mass = self._state(sim)
-        change = (np.abs(wet[idx] - self.wet[idx]) / self.plan[idx] + np.abs(s[idx] - self.s[idx])
-                  + np.abs(mass[idx] / self.mass[idx] - 1.0))
-        rows = np.flatnonzero((moved > REFRESH * self.size[idx]) | (change > REFRESH))
+        flags = np.empty(len(idx), dtype=np.bool_)
+        kwater.changed(idx, sim.x, self.x_ref, drift, self.size, self.plan, wet, s, sim.m, sim.madd, self.wet,
+                       self.s, self.mass, REFRESH, sim.box, sim.periodic, flags)
+        rows = np.flatnonzero(flags)
         if not len(rows):
             return
         if self._renewed + len(rows) > len(idx) // 2:  # a new inverse costs less than these updates
@@ -120,8 +117,8 @@ class SheetWater:
         self._fresh = True
 
     def accelerate(self, sim) -> None:
-        """sim.az = the vertical accelerations of the coupled elements from the total forces in sim.force
-        (the water's own acceleration first adds its added-mass force)."""
+        """sim.az = the vertical accelerations of the coupled elements from the total forces in sim.force and the
+        water's own vertical acceleration (which carries the added mass with it)."""
         if self._stale:
             self._build(sim)
         else:
@@ -130,8 +127,9 @@ class SheetWater:
             # single precision halves the memory that each step's product reads; the accelerations keep 7 digits
             self.inverse = self.exact.astype(np.float32)
             self._fresh = False
+        water_az = np.zeros(len(self.idx))
         if sim.wave_amp > 0 or sim.flows:
-            kwater.add_water_inertia(self.idx, sim.x, self.wet, self.s, self.rho_w, sim.box, sim.periodic,
-                                     sim.water_a, sim.time, sim.wave_amp, sim.wave_k, sim.wave_omega,
-                                     sim.wave_dir[0], sim.wave_dir[1], sim.scenario.water.depth_m, sim.force)
-        kwater.accelerations(self.inverse, self.idx, sim.force, sim.az)
+            kwater.water_acceleration(self.idx, sim.x, sim.water_a, sim.time, sim.wave_amp, sim.wave_k,
+                                      sim.wave_omega, sim.wave_dir[0], sim.wave_dir[1], sim.scenario.water.depth_m,
+                                      water_az)
+        kwater.accelerations(self.inverse, self.idx, sim.force, self.mass[self.idx], water_az, sim.az)

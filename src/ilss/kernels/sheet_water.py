@@ -101,18 +101,23 @@ def mass_rows(rows, idx, x, wet, s, mass, rho_w, box, periodic, out):
 
 
 @nb.njit(cache=True, parallel=True, fastmath=True)
-def accelerations(inverse, idx, force, az):
-    """az[idx] = inverse @ force[idx, 2]: the vertical accelerations of the coupled elements [m/s^2]."""
+def accelerations(inverse, idx, force, mass, water_az, az):
+    """az[idx] = a_w + inverse @ (F_z - m a_w): the vertical accelerations of the coupled elements [m/s^2].
+
+    With the water accelerating vertically by a_w (water_az, per coupled element), (M + rho_w K) a = F + rho_w K a_w
+    (the water carries its added mass with it, as in the Morison form), and since inverse = (M + rho_w K)^-1,
+    inverse rho_w K = I - inverse M: so a = a_w + inverse (F - M a_w) needs no product with K itself.
+    mass[p]: M of the coupled element idx[p] (the diagonal the inverse was formed with) [kg]."""
     n = idx.shape[0]
     fz = np.empty(n, dtype=np.float32)
     for q in range(n):
-        fz[q] = force[idx[q], 2]
+        fz[q] = force[idx[q], 2] - mass[q] * water_az[q]
     for p in nb.prange(n):
         acc = np.float32(0.0)
         row = inverse[p]
         for q in range(n):
             acc += row[q] * fz[q]
-        az[idx[p]] = acc
+        az[idx[p]] = water_az[p] + acc
 
 
 @nb.njit(cache=True)
@@ -127,29 +132,36 @@ def drift_since(idx, x, x_ref, box, periodic):
 
 
 @nb.njit(cache=True, parallel=True)
-def displacement(idx, x, x_ref, drift, box, periodic, out):
-    """out[p] = |x - x_ref - drift| of element idx[p] [m] (K does not change when they all drift together)."""
+def lid_state(idx, x, r, vsub, vol, plan, size, wet, s):
+    """For the elements idx: wet[i] = A min(1, 2 V_sub/V), the wetted plan area as for the drag [m^2], and
+    s[i] = clip(1 + min(top, 0)/(size/2), 0, 1), the share of the lid, falling from 1 to 0 as the top x_z + r sinks
+    from the surface to the element's radius below it [-]."""
+    for p in nb.prange(idx.shape[0]):
+        i = idx[p]
+        wet[i] = plan[i] * min(1.0, 2.0 * vsub[i] / vol[i])
+        s[i] = min(max(1.0 + min(x[i, 2] + r[i], 0.0) / (0.5 * size[i]), 0.0), 1.0)
+
+
+@nb.njit(cache=True, parallel=True)
+def changed(idx, x, x_ref, drift, size, plan, wet, s, m, madd, wet_ref, s_ref, mass_ref, refresh, box, periodic,
+            out):
+    """out[p] = whether element idx[p] has moved by more than refresh of its size since x_ref (less the common
+    drift: K does not change when they all drift together), or its wetted area (per plan area), share of the lid
+    and mass m + m_a have changed by more than refresh together."""
     for p in nb.prange(idx.shape[0]):
         i = idx[p]
         d = 0.0
         for b in range(3):
             d += (_wrap(x[i, b] - x_ref[i, b], b, box, periodic) - drift[b]) ** 2
-        out[p] = math.sqrt(d)
+        change = (abs(wet[i] - wet_ref[i]) / plan[i] + abs(s[i] - s_ref[i])
+                  + abs((m[i] + madd[i]) / mass_ref[i] - 1.0))
+        out[p] = math.sqrt(d) > refresh * size[i] or change > refresh
 
 
 @nb.njit(cache=True, parallel=True)
-def add_water_inertia(idx, x, wet, s, rho_w, box, periodic, water_a, t, amp, k, omega, cdir, sdir, depth, force):
-    """force[idx, 2] += rho_w (K a_w)_i: the water's vertical acceleration a_w (the waves' at the centre plus
-    water_a[:, 2], the flow's) carries the added mass with it, as in the Morison form [N]."""
-    n = idx.shape[0]
-    aw = np.empty(n)
-    for p in nb.prange(n):
+def water_acceleration(idx, x, water_a, t, amp, k, omega, cdir, sdir, depth, out):
+    """out[p] = the water's vertical acceleration at coupled element idx[p]: the waves' at its centre plus
+    water_a[i, 2], the flow's [m/s^2]."""
+    for p in nb.prange(idx.shape[0]):
         i = idx[p]
-        aw[p] = wave_state(x[i, 0], x[i, 1], x[i, 2], t, amp, k, omega, cdir, sdir, depth)[6] + water_a[i, 2]
-    for p in nb.prange(n):
-        i = idx[p]
-        f = _piston(wet, i) * aw[p]
-        for q in range(n):
-            if q != p:
-                f += _coupling(x, wet, s, i, idx[q], box, periodic) * aw[q]
-        force[i, 2] += rho_w * f
+        out[p] = wave_state(x[i, 0], x[i, 1], x[i, 2], t, amp, k, omega, cdir, sdir, depth)[6] + water_a[i, 2]
