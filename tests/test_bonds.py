@@ -325,6 +325,15 @@ def test_pile_breaks_the_sheet_and_the_results_record_broken_bonds_and_floes(tmp
         last = ds["cluster"].values[-1]
         assert len(np.unique(last)) == ds["clusters"].values[-1] > 1
         assert np.array_equal(ds["bond_intact"].values[-1], sim.bonds.intact)
+        # how each broke: a time within the run where broken, NaN where intact, and stresses that met the criterion
+        when, stress = ds["bond_failure_time"].values, ds["bond_failure_stress"].values
+        broke = sim.bonds.intact == 0
+        assert np.isnan(when[~broke]).all() and np.isnan(stress[~broke]).all()
+        assert np.all((when[broke] > 0) & (when[broke] <= ds["frame_time"].values[-1]))
+        sig_t, coh, tphi = sim.bonds.strength[:3]
+        normal, plate, in_plane, tau = stress[broke].T
+        met = (normal + np.abs(plate) + in_plane >= sig_t) | (tau >= coh + tphi * np.maximum(0.0, -normal))
+        assert met.all()
         assert np.abs(ds["contact_force"].values[-1]).max() > 0
         # the pile's load is carried by the ice: a positive push against the motion
         assert ds["structure_force"].values[-10:, 0, 0].mean() < 0

@@ -135,7 +135,7 @@ def test_a_rigid_sheet_in_a_long_wave_heaves_with_the_water_that_it_carries():
     """An unbreakable 6 m sheet (33 elements) in a 60 m Airy wave, started on its steady motion, heaves as the
     oscillator (M + M_a) z'' = C (eta - z) + M_a eta'' with M_a = rho_w 1.K.1, its coupled added mass in heave,
     and C = rho_w g A: Z/a = (C - M_a w^2)/(C - (M + M_a) w^2) = 1.068 here (the sheet is a tenth of the wave long),
-    to within 3 % (measured 1.069); were the water's own acceleration left out of the added mass it would be 1.45."""
+    to within 3 % (measured 1.064); were the water's own acceleration left out of the added mass it would be 1.45."""
     sc = scenario_from_dict({
         "domain": {"x_min": 0, "x_max": 20, "y_min": 0, "y_max": 20, "periodic_x": False, "periodic_y": False},
         "ice": {"field": "level", "thickness_m": 0.5, "level": {"element_diameter_m": 1.0},

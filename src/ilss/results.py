@@ -54,6 +54,14 @@ _BOND_FRAME = {
     "cluster": (("frame", "floe"), "1", "floe (cluster) id: connected component of the intact bonds"),
     "bond_intact": (("frame", "bond"), "1", "1 while the bond holds, 0 once broken"),
 }
+#: how each bond broke, as of the last frame (rewritten at every frame)
+_BOND_FAILURE = {
+    "bond_failure_time": (("bond",), "s", "simulated time at which the bond broke (NaN while intact)"),
+    "bond_failure_stress": (("bond", "bond_stress"), "Pa",
+                            "the bond's stresses when it broke: N/A (tension positive), the out-of-plane bending "
+                            "stress as judged (the plate stress along the bond), |M_z|/W_z (in-plane bending), tau "
+                            "(shear and twist); NaN while intact"),
+}
 _BOND_SERIES = {
     "broken_bonds": (("sample",), "1", "bonds broken since the start"),
     "clusters": (("sample",), "1", "number of floes (connected components of intact bonds, single elements too)"),
@@ -115,8 +123,8 @@ class ResultsFile:
             variables.update({**_STRUCTURE_STATIC, **_STRUCTURE_FRAME, **_STRUCTURE_SERIES})
         bonds = sim.bonds
         if bonds is not None:
-            f.dimensions.update({"bond": bonds.n, "end": 2})
-            variables.update({**_BOND_STATIC, **_BOND_FRAME, **_BOND_SERIES})
+            f.dimensions.update({"bond": bonds.n, "end": 2, "bond_stress": 4})
+            variables.update({**_BOND_STATIC, **_BOND_FAILURE, **_BOND_FRAME, **_BOND_SERIES})
         f.attrs.update({
             "title": f"ILSS-DEM results: {sim.scenario.name}",
             "Conventions": "CF-1.10",
@@ -195,6 +203,8 @@ class ResultsFile:
         if sim.bonds is not None:
             f["cluster"][k] = sim.bonds.clusters(sim.n)[1]
             f["bond_intact"][k] = sim.bonds.intact
+            f["bond_failure_time"][:] = sim.bonds.failed_at[:, 0]
+            f["bond_failure_stress"][:] = sim.bonds.failed_at[:, 1:]
         st = sim.structures
         if st.n:
             f["structure_position"][k] = st.position + st.disp

@@ -107,7 +107,8 @@ def accelerations(inverse, idx, force, mass, water_az, az):
     With the water accelerating vertically by a_w (water_az, per coupled element), (M + rho_w K) a = F + rho_w K a_w
     (the water carries its added mass with it, as in the Morison form), and since inverse = (M + rho_w K)^-1,
     inverse rho_w K = I - inverse M: so a = a_w + inverse (F - M a_w) needs no product with K itself.
-    mass[p]: M of the coupled element idx[p] (the diagonal the inverse was formed with) [kg]."""
+    mass[p]: M of the coupled element idx[p], the diagonal the inverse was formed with (M and K at the state of its
+    last renewal, not the current one) [kg]."""
     n = idx.shape[0]
     fz = np.empty(n, dtype=np.float32)
     for q in range(n):
