@@ -41,7 +41,8 @@ def scenario(disks: int) -> dict:
     }
 
 
-def _median_time(fn, repeats: int) -> float:
+def median_time(fn, repeats: int) -> float:
+    """The median wall time of repeats calls of fn [s] (also used by bench/sheet_water.py)."""
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -61,8 +62,8 @@ def main() -> None:
     sim = Simulation(scenario_from_dict(scenario(args.disks)), threads=args.threads)
     setup = time.perf_counter() - t0
     sim.step(200)  # compile and let the bow touch the ice
-    step = _median_time(lambda: sim.step(args.steps), args.repeats) / args.steps
-    bonds = _median_time(lambda: [sim.bonds.apply(sim) for _ in range(args.steps)], args.repeats) / args.steps
+    step = median_time(lambda: sim.step(args.steps), args.repeats) / args.steps
+    bonds = median_time(lambda: [sim.bonds.apply(sim) for _ in range(args.steps)], args.repeats) / args.steps
     c = sim.scenario.contact
 
     def pairs():
@@ -71,7 +72,7 @@ def main() -> None:
                                 sim.box, sim.periodic, c.tangential_ratio, sim.zeta, c.friction_ice_ice, sim.dt,
                                 sim.fbuf, sim.tbuf, sim.crange, sim.spill_j, sim.spill_f, sim.nspill, sim.pair_stats)
 
-    pair = _median_time(pairs, args.repeats) / args.steps
+    pair = median_time(pairs, args.repeats) / args.steps
     print(f"{sim.n} disks, {sim.bonds.n} bonds ({sim.bonds.intact_count} intact), {len(sim.pj)} listed pairs, "
           f"{sim.threads} threads, dt = {sim.dt:.3g} s, set-up {setup:.1f} s, broken so far {sim.bonds.broken_total}")
     print(f"step: {step * 1e3:.2f} ms  ->  {sim.n / step:.3g} disk-steps/s")

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
-import time
+
+from level_ice import median_time  # bench/ is the script's folder
 
 from ilss.scenario import scenario_from_dict
 from ilss.simulation import Simulation
@@ -37,23 +37,14 @@ def scenario(elements: int, model: str, wave_height_m: float) -> dict:
     }
 
 
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
-
-
 def measure(elements: int, model: str, wave_height_m: float, threads: int, steps: int, repeats: int):
     """(elements, s per step, s per SheetWater.accelerate or None for the local model) of one sheet."""
     sim = Simulation(scenario_from_dict(scenario(elements, model, wave_height_m)), threads=threads)
     sim.step(20)  # compile, and the first inverse
-    step = _median_time(lambda: sim.step(steps), repeats) / steps
+    step = median_time(lambda: sim.step(steps), repeats) / steps
     water = None
     if sim.sheet_water is not None:
-        water = _median_time(lambda: [sim.sheet_water.accelerate(sim) for _ in range(steps)], repeats) / steps
+        water = median_time(lambda: [sim.sheet_water.accelerate(sim) for _ in range(steps)], repeats) / steps
     return sim.n, step, water
 
 
