@@ -54,12 +54,12 @@ class SheetWater:
         """Form a new inverse before the next product (the held elements changed)."""
         self._stale = True
 
-    def _state(self, sim):
-        """(wetted plan area [m^2], share of the lid [-], mass m + m_a [kg]) of every element; the first two only for
-        the coupled ones (kernels/sheet_water.lid_state)."""
+    def _lid(self, sim):
+        """(wetted plan area [m^2], share of the lid [-]) of the coupled elements, 0 elsewhere
+        (kernels/sheet_water.lid_state)."""
         wet, s = np.zeros(sim.n), np.zeros(sim.n)
         kwater.lid_state(self.idx, sim.x, sim.r, sim.vsub, sim.vol, self.plan, self.size, wet, s)
-        return wet, s, sim.m + sim.madd
+        return wet, s
 
     def _rows(self, rows: np.ndarray, sim) -> np.ndarray:
         """Rows `rows` (positions in idx) of M + rho_w K at the state the inverse holds [kg]."""
@@ -73,7 +73,8 @@ class SheetWater:
         self.idx = np.flatnonzero(self.heaving & (sim.mobile[:, 0] > 0)).astype(np.int64)
         sim.coupled[:] = False
         sim.coupled[self.idx] = True
-        self.wet, self.s, self.mass = self._state(sim)
+        self.wet, self.s = self._lid(sim)
+        self.mass = sim.m + sim.madd
         self.x_ref = sim.x.copy()
         n = len(self.idx)
         matrix = self._rows(np.arange(n), sim)
@@ -89,13 +90,14 @@ class SheetWater:
         W = [[0, I], [I, 0]], so M'^-1 = B - B U (W + U^T B U)^-1 U^T B (B = M^-1, P picks their columns)."""
         idx = self.idx
         drift = kwater.drift_since(idx, sim.x, self.x_ref, sim.box, sim.periodic)
-        wet, s, mass = self._state(sim)
+        wet, s = self._lid(sim)
         flags = np.empty(len(idx), dtype=np.bool_)
         kwater.changed(idx, sim.x, self.x_ref, drift, self.size, self.plan, wet, s, sim.m, sim.madd, self.wet,
                        self.s, self.mass, REFRESH, sim.box, sim.periodic, flags)
         rows = np.flatnonzero(flags)
         if not len(rows):
             return
+        mass = sim.m + sim.madd
         if self._renewed + len(rows) > len(idx) // 2:  # a new inverse costs less than these updates
             self._build(sim)
             return
