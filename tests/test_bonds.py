@@ -10,6 +10,7 @@ from ilss.bonds import bond_law
 from ilss.floes import FloeSet, floating_draft
 from ilss.material import IceProperties
 from ilss.scenario import scenario_from_dict
+from ilss.sheet_water import SheetWater
 from ilss.simulation import Simulation
 
 E, NU, H, D = 5e8, 0.3, 0.5, 1.0
@@ -417,7 +418,11 @@ def test_checkpoint_of_a_breaking_sheet_resumes_bit_for_bit(tmp_path, older):
         kept["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
         np.savez(tmp_path / "c.npz", **kept)
     sim.step(3000)
-    again, _ = load_checkpoint(tmp_path / "c.npz", threads=1)
+    formed = []
+    with pytest.MonkeyPatch.context() as m:  # the inverse comes from the checkpoint: resuming forms none
+        m.setattr(SheetWater, "_build", lambda self, s: formed.append(1))
+        again, _ = load_checkpoint(tmp_path / "c.npz", threads=1)
+    assert not formed
     assert again.scenario.ice.level.ice_per_cell is not older
     assert again.scenario.hydro.sheet_heave_model == ("local" if older else "coupled")
     again.step(3000)

@@ -32,8 +32,9 @@ from .structures import Body
 #: "sheet_water", is saved apart)
 _DERIVED = {"scenario", "floes", "structures", "reporters", "timestep", "tables", "wave_dir", "threads", "bonds",
             "applied_force", "disk", "hydro_R", "hydro_rim", "sheet_water"}
-#: the coupled water's attributes rebuilt on resume: its single-precision inverse follows from the double one
-_WATER_DERIVED = {"inverse", "heaving", "plan", "size", "rho_w"}
+#: the coupled water's attributes rebuilt on resume: its single-precision inverse follows from the double one, and
+#: the water's acceleration is set at each step
+_WATER_DERIVED = {"inverse", "heaving", "plan", "size", "rho_w", "water_az"}
 _SCALARS = (bool, int, float, np.integer, np.floating, np.bool_)
 
 
@@ -110,7 +111,8 @@ def load_checkpoint(path, threads: int | None = None):
         mesh = TriMesh(data[f"body{k}.vertices"], data[f"body{k}.triangles"], st.name)
         bodies.append(Body(st.name, mesh, np.array(st.position_m, float), st.heading_deg,
                            np.array(st.reference_point_m, float), st.motion, st.friction))
-    sim = Simulation(scenario, floes=floes, threads=threads, bodies=bodies)
+    # every force, pair list and the coupled water's inverse come from the checkpoint: none is formed here
+    sim = Simulation(scenario, floes=floes, threads=threads, bodies=bodies, initial_forces=False)
     # a checkpoint from before the crushed overlap (7 numbers per spring slot) resumes with none crushed
     old = sim_arrays["slots"]
     sim_arrays["slots"] = np.concatenate([old, np.zeros(old.shape[:2] + (sim.slots.shape[2] - old.shape[2],))], 2)
@@ -130,6 +132,7 @@ def load_checkpoint(path, threads: int | None = None):
             setattr(sim.sheet_water, name[6:], value.copy())
     if sim.sheet_water is not None and "water.exact" in data:
         sim.sheet_water._fresh = True  # its single-precision inverse from the saved one
+        sim.sheet_water.water_az = np.zeros(len(sim.sheet_water.idx))
         if "water.left" not in data:  # from before the pending updates: all of them in the inverse
             sim.sheet_water.left = sim.sheet_water.right = np.zeros((len(sim.sheet_water.idx), 0))
     for name, value in st_arrays.items():

@@ -96,6 +96,7 @@ class SheetWater:
         matrix = self._rows(np.arange(n), sim)
         self.exact = np.linalg.inv(matrix) if n else matrix
         self.left = self.right = np.zeros((n, 0))
+        self.water_az = np.zeros(n)  # the water's vertical acceleration at each coupled element [m/s^2]
         self._renewed = 0
         self.builds += 1
         self._stale = False
@@ -162,8 +163,6 @@ class SheetWater:
             # single precision halves the memory that each step's product reads (its sums are kept in double)
             self.inverse = self.exact.astype(np.float32)
             self._fresh = False
-        water_az = np.zeros(len(self.idx))
-        if sim.wave_amp > 0 or sim.flows:
-            kwater.water_acceleration(self.idx, sim.x, sim.water_a, *_wave(sim), water_az)
-        kwater.accelerations(self.inverse, self.left, self.right, self.idx, sim.force, self.mass[self.idx], water_az,
-                             sim.az)
+        if sim.wave_amp > 0 or sim.flows:  # else it stays 0
+            kwater.water_acceleration(self.idx, sim.x, sim.water_a, *_wave(sim), self.water_az)
+        kwater.accelerations(self.inverse, self.left, self.right, self.idx, sim.force, self.mass, self.water_az, sim.az)

@@ -73,9 +73,12 @@ class Simulation:
     MAX_CHUNKS = 4
 
     def __init__(self, scenario: Scenario, floes: FloeSet | None = None, threads: int | None = None,
-                 skin: float | None = None, bodies: list[Body] | None = None, base_dir=None) -> None:
+                 skin: float | None = None, bodies: list[Body] | None = None, base_dir=None,
+                 initial_forces: bool = True) -> None:
         """bodies default to the scenario's structures (mesh files relative to base_dir); generated ice
-        fields lose the floes that overlap a structure or lie inside it (self.removed counts them)."""
+        fields lose the floes that overlap a structure or lie inside it (self.removed counts them).
+        initial_forces = False leaves the forces, the pair lists and the coupled water's inverse unformed, for a
+        caller that sets the whole state itself (load_checkpoint)."""
         self.scenario = sc = scenario
         if bodies is None:
             bodies = build_bodies(sc, base_dir)
@@ -244,7 +247,8 @@ class Simulation:
         self.structure_stats = np.zeros((self.nchunks, 4))
         self.bzeta = np.full(st.n, self.zeta_wall)
         integrate.wrap_periodic(self.x, self.lo, self.box, self.periodic)
-        self.refresh_forces()
+        if initial_forces:
+            self.refresh_forces()
 
     # -- set-up -----------------------------------------------------------------
     def _check_periodic_waves(self) -> None:

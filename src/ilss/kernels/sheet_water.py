@@ -113,12 +113,12 @@ def accelerations(inverse, left, right, idx, force, mass, water_az, az):
     (the water carries its added mass with it, as in the Morison form), and since B = (M + rho_w K)^-1,
     B rho_w K = I - B M: so a = a_w + B (F - M a_w) needs no product with K itself. B = inverse - left right^T:
     the inverse (single precision) and the updates not yet merged into it (left, right (n, m)).
-    mass[p]: M of the coupled element idx[p], the diagonal the inverse was formed with (M and K at the state of its
-    last renewal, not the current one) [kg]."""
+    mass[i]: M of element i, the diagonal the inverse was formed with (M and K at the state of its last renewal, not
+    the current one) [kg]."""
     n, m = left.shape
     fz = np.empty(n, dtype=np.float32)
     for q in range(n):
-        fz[q] = force[idx[q], 2] - mass[q] * water_az[q]
+        fz[q] = force[idx[q], 2] - mass[idx[q]] * water_az[q]
     rf = np.zeros(m)  # right^T fz
     for q in range(n):
         for j in range(m):
