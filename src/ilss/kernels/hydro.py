@@ -15,6 +15,10 @@ import numpy as np
 
 from . import FAST
 
+#: floes with k (R + r) up to this take the wave's surface as its Taylor expansion about their centre (closed forms
+#: per ring, one cosine per floe); larger ones take the wave's own elevation at every column (one cosine each)
+PLANE_KR = 0.5
+
 
 def element_tables(rings: int, rim_rings: int, sectors: int):
     """Unit element layout: radii fractions and sector cos/sin.
@@ -54,6 +58,20 @@ def wave_ratio_sinh(k, z, depth):
     return (math.exp(k * z) - math.exp(-k * (z + 2.0 * depth))) / (1.0 - e)
 
 
+@nb.njit(cache=True, inline="always")
+def wave_surface(x, y, t, amp, k, omega, cdir, sdir):
+    """The Airy wave's surface about (x, y): eta(x + d) = eta + G.d - 2 c (d.k_hat)^2 + O(a (k d)^3).
+
+    Returns (eta [m], G = grad eta (2 components) [-], c = a k^2 cos(th)/4 [1/m]); the quadratic term's mean over a
+    circle of radius rho with axes e1, e2 is -c rho^2 ((e1.k_hat)^2 + (e2.k_hat)^2).
+    eta = a cos(th), G = -a k sin(th) (cos b, sin b), th = k (x cos b + y sin b) - w t, k_hat = (cos b, sin b).
+    """
+    th = k * (x * cdir + y * sdir) - omega * t
+    c = math.cos(th)
+    slope = -amp * k * math.sin(th)
+    return amp * c, slope * cdir, slope * sdir, 0.25 * amp * k * k * c
+
+
 @nb.njit(cache=True)
 def wave_state(x, y, z, t, amp, k, omega, cdir, sdir, depth):
     """Airy wave at (x, y, z) and time t.
@@ -81,13 +99,15 @@ def wave_state(x, y, z, t, amp, k, omega, cdir, sdir, depth):
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
 def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp, k, omega, cdir, sdir, depth,
                  cd_form, cd_skin, cd_heave, cd_moment, cm, heave_length, core_edges, rim_edges, cos_s, sin_s,
-                 force, torque, added_mass, added_mass_z, vsub_out, mass, props):
+                 force, torque, added_mass, added_mass_z, vsub_out, mass, props, plane_kr=PLANE_KR):
     """Add buoyancy, drag and wave inertia to force/torque; write added mass and V_sub.
 
     Per floe i (centre x, normal n, core radius R, half thickness r, outer radius R + r, or R where it has no rim):
     - columns over the core rings (half length r) and, where rim[i], the rim rings (half length chosen so
       the column volume equals the exact rim-ring volume); without the rim the floe is an upright cylinder of
-      radius R (level ice carrying its cell); submerged length from the local eta;
+      radius R (level ice carrying its cell); submerged length from the local eta, which is the wave's own at
+      each column where k (R + r) > plane_kr, and else its Taylor expansion about the centre (the tangent plane
+      and, per ring, the mean of the curvature term: wave_surface);
       F_b = rho_w g V_sub e_z, tau_b = sum (x_k - x) x dF_k.
     - relative water velocity u_rel = u_water + u_wave(x) - v, u_water the current plus the flow round the
       structures at the floe's centre (water_u, (N, 3)), whose acceleration water_a (N, 3) acts as the waves' does;
@@ -121,8 +141,6 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
             # the disk is symmetric about its plane: use the normal pointing up
             nx, ny, nz = -nx, -ny, -nz
             e2x, e2y, e2z = -e2x, -e2y, -e2z
-        tilt2 = e1z * e1z + e2z * e2z  # sin^2 of the tilt: max of (u.e_z)^2 over in-plane unit u
-        tz = math.sqrt(tilt2)
         cx, cy, cz = x[i, 0], x[i, 1], x[i, 2]
         Ri = R[i]
         ri = r[i]
@@ -135,6 +153,21 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
         reach = Ri + ri
         if cz - reach > abs(amp) + 1e-12:
             nring = 0
+        # on the Taylor surface the height above the water of a point c + o + s n of a ring of radius rho is
+        # h0 + o.(e_z - G) + s (n_z - G.n) + curv rho^2 (h0 = z_c - eta_c, G the slope, curv the curvature term's
+        # mean; in calm water h0 = z_c and G = curv = 0): the calm water's forms with the axes' heights taken
+        # relative to the surface
+        plane = amp == 0.0 or k * reach <= plane_kr
+        h0, gx, gy, curv = cz, 0.0, 0.0, 0.0
+        if amp != 0.0 and plane:
+            h0, gx, gy, curv = wave_surface(cx, cy, t, amp, k, omega, cdir, sdir)
+            curv *= (e1x * cdir + e1y * sdir) ** 2 + (e2x * cdir + e2y * sdir) ** 2
+            h0 = cz - h0
+        pe1 = e1z - gx * e1x - gy * e1y
+        pe2 = e2z - gx * e2x - gy * e2y
+        pn = nz - gx * nx - gy * ny
+        tilt2 = pe1 * pe1 + pe2 * pe2  # max over in-plane unit u of (u.(e_z - G))^2
+        tz = math.sqrt(tilt2)
         for ring in range(nring):
             if ring < core_edges.shape[0] - 1:
                 ra = core_edges[ring] * Ri
@@ -153,41 +186,42 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
                 half = (_rim_volume(Ri, ri, ub) - _rim_volume(Ri, ri, ua)) / (2.0 * area)
             rc = 2.0 / 3.0 * (rb * rb * rb - ra * ra * ra) / (rb * rb - ra * ra)
             da = area / nsec
-            if amp == 0.0 and nz > 1e-6:
-                # calm water: the water line height along each column is s* = -(z_c + rc u.e_z)/n_z;
-                # when a whole ring is wet, dry or cut by the water line, its sums have closed forms
-                # (sum_s u_s = 0, sum_s u_s u_s^T = nsec/2 (e1 e1^T + e2 e2^T) for equal sectors).
-                s_lo = (-cz - rc * tz) / nz
-                s_hi = (-cz + rc * tz) / nz
+            hc = h0 + curv * rc * rc  # the ring's centre height above its surface (the mean over the ring)
+            if plane and pn > 1e-6:
+                # the water line along each column is s* = -(hc + rc u.(e_z - G))/(n_z - G.n); when a whole ring
+                # is wet, dry or cut by it, its sums have closed forms (sum_s u_s = 0, sum_s u_s u_s^T =
+                # nsec/2 (e1 e1^T + e2 e2^T) for equal sectors).
+                s_lo = (-hc - rc * tz) / pn
+                s_hi = (-hc + rc * tz) / pn
                 if s_hi <= -half:
                     continue
                 if s_lo >= half:
                     vs += 2.0 * half * area
                     continue
                 if s_lo > -half and s_hi < half:
-                    a_ = half - cz / nz
-                    b_ = -cz / nz - half
+                    a_ = half - hc / pn
+                    b_ = -hc / pn - half
                     vs += area * a_
-                    c1 = -area * rc * rc / (2.0 * nz)
-                    c2 = 0.5 * area * (a_ * b_ + rc * rc * tilt2 / (2.0 * nz * nz))
-                    lvx = c1 * (e1x * e1z + e2x * e2z) + c2 * nx
-                    lvy = c1 * (e1y * e1z + e2y * e2z) + c2 * ny
+                    c1 = -area * rc * rc / (2.0 * pn)
+                    c2 = 0.5 * area * (a_ * b_ + rc * rc * tilt2 / (2.0 * pn * pn))
+                    lvx = c1 * (e1x * pe1 + e2x * pe2) + c2 * nx
+                    lvy = c1 * (e1y * pe1 + e2y * pe2) + c2 * ny
                     tx += lvy
                     ty -= lvx
                     continue
             for s in range(nsec):
                 ox = rc * (cos_s[s] * e1x + sin_s[s] * e2x)
                 oy = rc * (cos_s[s] * e1y + sin_s[s] * e2y)
-                oz = rc * (cos_s[s] * e1z + sin_s[s] * e2z)
-                px = cx + ox
-                py = cy + oy
-                pz = cz + oz
-                eta = 0.0
-                if amp != 0.0:
-                    eta = amp * math.cos(k * (px * cdir + py * sdir) - omega * t)
-                if abs(nz) > 1e-9:
-                    sw = (eta - pz) / nz
-                    if nz > 0:
+                if plane:  # the column's mid-point's height above the surface, and its slope along n
+                    height = hc + rc * (cos_s[s] * pe1 + sin_s[s] * pe2)
+                    slope = pn
+                else:
+                    height = cz + rc * (cos_s[s] * e1z + sin_s[s] * e2z) - amp * math.cos(
+                        k * ((cx + ox) * cdir + (cy + oy) * sdir) - omega * t)
+                    slope = nz
+                if abs(slope) > 1e-9:
+                    sw = -height / slope
+                    if slope > 0:
                         top = min(max(sw, -half), half)
                         length = top + half
                         sc = 0.5 * (top - half)
@@ -196,7 +230,7 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
                         length = half - bot
                         sc = 0.5 * (bot + half)
                 else:
-                    length = 2 * half if pz < eta else 0.0
+                    length = 2 * half if height < 0.0 else 0.0
                     sc = 0.0
                 if length <= 0.0:
                     continue
