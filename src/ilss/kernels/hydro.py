@@ -17,7 +17,7 @@ from . import FAST
 
 #: floes with k (R + r) up to this take the wave's surface as its Taylor expansion about their centre (closed forms
 #: per ring, one cosine per floe); larger ones take the wave's own elevation at every column (one cosine each)
-PLANE_KR = 0.5
+PLANE_KR = 0.35
 
 
 def element_tables(rings: int, rim_rings: int, sectors: int):
@@ -42,6 +42,29 @@ def _rim_volume(R, r, u):
     s = math.sqrt(max(r * r - u * u, 0.0))
     a = 0.5 * (u * s + r * r * math.asin(min(u / r, 1.0)))
     return 4.0 * math.pi * (R * a + (r * r * r - s * s * s) / 3.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _ring_integrals(mu, nu, half):
+    """Integrals over psi in [0, pi] of c = clamp(mu - nu cos(psi), -half, half) (nu >= 0): (int c, int c cos(psi),
+    int c^2) [m, m, m^2], the clamped water line of a ring's columns (c = -half: dry, half: wet).
+
+    c = -half for psi < psi_a = acos((mu + half)/nu), half for psi > psi_b = acos((mu - half)/nu) (clipped to
+    [0, pi]), and mu - nu cos(psi) between, whose integrals are elementary:
+    int cos^2 = (psi_b - psi_a)/2 + (sin 2 psi_b - sin 2 psi_a)/4.
+    """
+    ca, cb = 1.0, -1.0  # cos(psi_a), cos(psi_b)
+    if nu > 0.0:
+        ca = min(max((mu + half) / nu, -1.0), 1.0)
+        cb = min(max((mu - half) / nu, -1.0), 1.0)
+    pa, pb = math.acos(ca), math.acos(cb)
+    sa, sb = math.sqrt(1.0 - ca * ca), math.sqrt(1.0 - cb * cb)  # sin(psi) >= 0 on [0, pi]
+    d = pb - pa
+    cc = 0.5 * d + 0.5 * (sb * cb - sa * ca)  # with sin(2 psi) = 2 sin(psi) cos(psi)
+    i0 = -half * pa + mu * d - nu * (sb - sa) + half * (math.pi - pb)
+    i1 = -half * sa + mu * (sb - sa) - nu * cc - half * sb
+    i2 = half * half * (pa + math.pi - pb) + mu * mu * d - 2.0 * mu * nu * (sb - sa) + nu * nu * cc
+    return i0, i1, i2
 
 
 @nb.njit(cache=True, inline="always")
@@ -188,27 +211,32 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
             da = area / nsec
             hc = h0 + curv * rc * rc  # the ring's centre height above its surface (the mean over the ring)
             if plane and pn > 1e-6:
-                # the water line along each column is s* = -(hc + rc u.(e_z - G))/(n_z - G.n); when a whole ring
-                # is wet, dry or cut by it, its sums have closed forms (sum_s u_s = 0, sum_s u_s u_s^T =
-                # nsec/2 (e1 e1^T + e2 e2^T) for equal sectors).
-                s_lo = (-hc - rc * tz) / pn
-                s_hi = (-hc + rc * tz) / pn
-                if s_hi <= -half:
+                # the water line along the column at angle psi from the ring's highest point is
+                # s*(psi) = mu - nu cos(psi), mu = -hc/(n_z - G.n), nu = rc |e_z - G|_plane/(n_z - G.n): the ring's
+                # volume and torque are integrals over psi (_ring_integrals)
+                mu = -hc / pn
+                nu = rc * tz / pn
+                if mu + nu <= -half:
                     continue
-                if s_lo >= half:
+                if mu - nu >= half:
                     vs += 2.0 * half * area
                     continue
-                if s_lo > -half and s_hi < half:
-                    a_ = half - hc / pn
-                    b_ = -hc / pn - half
-                    vs += area * a_
-                    c1 = -area * rc * rc / (2.0 * pn)
-                    c2 = 0.5 * area * (a_ * b_ + rc * rc * tilt2 / (2.0 * pn * pn))
-                    lvx = c1 * (e1x * pe1 + e2x * pe2) + c2 * nx
-                    lvy = c1 * (e1y * pe1 + e2y * pe2) + c2 * ny
-                    tx += lvy
-                    ty -= lvx
-                    continue
+                if -half < mu - nu and mu + nu < half:  # every column cut: i0 = pi mu, i1 = -pi nu/2,
+                    vs += area * (mu + half)  # i2 = pi (mu^2 + nu^2/2)
+                    a1 = -0.5 * area * rc * rc / pn
+                    a2 = 0.5 * area * (mu * mu - half * half + 0.5 * nu * nu)
+                else:
+                    i0, i1, i2 = _ring_integrals(mu, nu, half)
+                    vs += area * (i0 / math.pi + half)
+                    # sum dV (lever): along the in-plane direction in which the ring rises, area rc i1/pi, and
+                    # along n, area (i2 - pi half^2)/(2 pi) (the wet part's centroid at (c - half)/2 along n)
+                    a1 = area * rc * i1 / (math.pi * tz) if tz > 0.0 else 0.0
+                    a2 = area * (i2 - math.pi * half * half) / (2.0 * math.pi)
+                lvx = a1 * (e1x * pe1 + e2x * pe2) + a2 * nx
+                lvy = a1 * (e1y * pe1 + e2y * pe2) + a2 * ny
+                tx += lvy
+                ty -= lvx
+                continue
             for s in range(nsec):
                 ox = rc * (cos_s[s] * e1x + sin_s[s] * e2x)
                 oy = rc * (cos_s[s] * e1y + sin_s[s] * e2y)
