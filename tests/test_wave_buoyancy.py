@@ -66,6 +66,25 @@ def exact_columns(x, q, R, half, amp, wavelength, rings=5, sectors=200):
             RHO * G * np.stack([(lever[..., 1] * dv).sum((0, 1)), -(lever[..., 0] * dv).sum((0, 1))], 1))
 
 
+@pytest.mark.parametrize("amp", [0.0, 0.6])
+def test_a_floe_tipping_through_edge_on_feels_no_jump(amp):
+    """A floe (R = 0.3 m core, r = 0.2 m) tipped from 67 to 113 deg in 4000 steps, in calm water and at the node of
+    a 20 m wave of slope a k = 0.19 (where the surface is steeper than the floe, n_z - G.n < 0, for part of the
+    sweep): the force and torque change smoothly, no step between neighbouring tilts larger than 1e-4 of rho_w g V
+    (and of it times R + r); a switch to the 20-sector column sum on edge would step by about 2e-3."""
+    wavelength, R, half = 20.0, 0.3, 0.2
+    k = 2 * math.pi / wavelength
+    node = 0.5 * math.pi / k
+    tilt = np.linspace(0.5 * math.pi - 0.4, 0.5 * math.pi + 0.4, 4001)
+    axis = np.array([-DIRECTION[1], DIRECTION[0], 0.0])  # across the wave: the floe tips along the slope
+    x = np.tile([node * DIRECTION[0], node * DIRECTION[1], -0.05], (len(tilt), 1))
+    q = np.column_stack([np.cos(tilt / 2), np.outer(np.sin(tilt / 2), axis)])
+    fz, torque = buoyancy(x, q, R, half, amp, wavelength, rim=True)
+    scale = RHO * G * 2 * half * math.pi * (R + half) ** 2
+    assert np.max(np.abs(np.diff(fz))) < 1e-4 * scale
+    assert np.max(np.abs(np.diff(torque, axis=0))) < 1e-4 * scale * (R + half)
+
+
 @pytest.mark.parametrize("kR, tolerance", [(0.1, 5e-4), (0.3, 2.5e-3), (0.6, 3e-3)])
 def test_a_floe_awash_in_a_wave_displaces_what_its_columns_do_on_the_surface(kR, tolerance):
     """Upright cylinders (h = 0.6 m) tilted up to 6 deg, their centres within 0.3 m of the mean level in a wave of
@@ -85,7 +104,7 @@ def test_a_floe_awash_in_a_wave_displaces_what_its_columns_do_on_the_surface(kR,
     axis /= np.linalg.norm(axis, axis=1)[:, None]
     tilt = rng.uniform(0.0, 0.1, n)
     q = np.column_stack([np.cos(tilt / 2), axis * np.sin(tilt / 2)[:, None]])
-    assert (k * R <= hydro.PLANE_KR) == (kR < 0.5)
+    assert (k * (R + half) <= hydro.PLANE_KR) == (kR < 0.5)  # the kernel's criterion: the Taylor surface or not
     fz, torque = buoyancy(x, q, R, half, amp, wavelength)
     exact_f, exact_t = exact_columns(x, q, R, half, amp, wavelength)
     scale = RHO * G * amp * math.pi * R ** 2

@@ -291,8 +291,8 @@ class Hydro(_Section):
     rings: int = Field(5, ge=1, le=32, description="Buoyancy elements: rings over the flat core.")
     rim_rings: int = Field(3, ge=1, le=16, description="Buoyancy elements: rings over the rounded rim.")
     sectors: int = Field(20, ge=4, le=128, description="Buoyancy elements: sectors per ring, where the rings are "
-                         "summed column by column (floes on edge; floes larger than about a sixth of the wave length "
-                         "in waves); elsewhere each ring is integrated over its angle.")
+                         "summed column by column (in waves, floes wider than about a ninth of the wave length); "
+                         "elsewhere each ring is integrated over its angle.")
     sheet_heave_added_mass: bool = Field(
         True, description="Bonded ice (level ice, bonded floes) moves the water under it as it bends and heaves: "
         "vertically it carries the water's added mass, modelled as sheet_heave_model says (docs/physics.md §6.7). "

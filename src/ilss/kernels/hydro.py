@@ -44,26 +44,46 @@ def _rim_volume(R, r, u):
     return 4.0 * math.pi * (R * a + (r * r * r - s * s * s) / 3.0)
 
 
-@nb.njit(cache=True, inline="always")
-def _ring_integrals(mu, nu, half):
-    """Integrals over psi in [0, pi] of c = clamp(mu - nu cos(psi), -half, half) (nu >= 0): (int c, int c cos(psi),
-    int c^2) [m, m, m^2], the clamped water line of a ring's columns (c = -half: dry, half: wet).
+#: 3-point Gauss-Legendre nodes and weights on [-1, 1]
+_GAUSS_X = (-math.sqrt(0.6), 0.0, math.sqrt(0.6))
+_GAUSS_W = (5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0)
 
-    c = -half for psi < psi_a = acos((mu + half)/nu), half for psi > psi_b = acos((mu - half)/nu) (clipped to
-    [0, pi]), and mu - nu cos(psi) between, whose integrals are elementary:
-    int cos^2 = (psi_b - psi_a)/2 + (sin 2 psi_b - sin 2 psi_a)/4.
+
+@nb.njit(cache=True, inline="always")
+def _ring_integrals(hc, rt, pn, half):
+    """Integrals over psi in [0, pi] of c = clamp((-hc - rt cos(psi))/pn, -half, half) (rt > 0, pn >= 0): (int c,
+    int c cos(psi), int c^2) [m, m, m^2], the clamped water line of a ring's columns (c = -half: dry, half: wet).
+
+    c = -half for psi < psi_a = acos((-hc + half pn)/rt), half for psi > psi_b = acos((-hc - half pn)/rt) (clipped
+    to [0, pi]), and mu - nu cos(psi) between (mu = -hc/pn, nu = rt/pn), whose integrals are elementary
+    (int cos^2 = (psi_b - psi_a)/2 + (sin 2 psi_b - sin 2 psi_a)/4). Where psi_b - psi_a < 0.01 (a column nearly
+    across the water line: nu large, whose elementary terms would cancel) the band between is summed by 3-point
+    Gauss; pn = 0 (columns level) leaves no band.
     """
-    ca, cb = 1.0, -1.0  # cos(psi_a), cos(psi_b)
-    if nu > 0.0:
-        ca = min(max((mu + half) / nu, -1.0), 1.0)
-        cb = min(max((mu - half) / nu, -1.0), 1.0)
+    ca = min(max((-hc + half * pn) / rt, -1.0), 1.0)  # cos(psi_a)
+    cb = min(max((-hc - half * pn) / rt, -1.0), 1.0)  # cos(psi_b)
     pa, pb = math.acos(ca), math.acos(cb)
     sa, sb = math.sqrt(1.0 - ca * ca), math.sqrt(1.0 - cb * cb)  # sin(psi) >= 0 on [0, pi]
     d = pb - pa
-    cc = 0.5 * d + 0.5 * (sb * cb - sa * ca)  # with sin(2 psi) = 2 sin(psi) cos(psi)
-    i0 = -half * pa + mu * d - nu * (sb - sa) + half * (math.pi - pb)
-    i1 = -half * sa + mu * (sb - sa) - nu * cc - half * sb
-    i2 = half * half * (pa + math.pi - pb) + mu * mu * d - 2.0 * mu * nu * (sb - sa) + nu * nu * cc
+    i0 = half * (math.pi - pb) - half * pa  # the wet (c = half) and dry (c = -half) parts
+    i1 = -half * sb - half * sa
+    i2 = half * half * (pa + math.pi - pb)
+    if d >= 0.01:
+        mu = -hc / pn
+        nu = rt / pn
+        cc = 0.5 * d + 0.5 * (sb * cb - sa * ca)  # with sin(2 psi) = 2 sin(psi) cos(psi)
+        i0 += mu * d - nu * (sb - sa)
+        i1 += mu * (sb - sa) - nu * cc
+        i2 += mu * mu * d - 2.0 * mu * nu * (sb - sa) + nu * nu * cc
+    elif d > 0.0:
+        for g in range(3):
+            psi = pa + 0.5 * d * (1.0 + _GAUSS_X[g])
+            cos_psi = math.cos(psi)
+            c = min(max((-hc - rt * cos_psi) / pn, -half), half)
+            w = 0.5 * d * _GAUSS_W[g]
+            i0 += w * c
+            i1 += w * c * cos_psi
+            i2 += w * c * c
     return i0, i1, i2
 
 
@@ -210,46 +230,45 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
             rc = 2.0 / 3.0 * (rb * rb * rb - ra * ra * ra) / (rb * rb - ra * ra)
             da = area / nsec
             hc = h0 + curv * rc * rc  # the ring's centre height above its surface (the mean over the ring)
-            if plane and pn > 1e-6:
+            if plane:
                 # the water line along the column at angle psi from the ring's highest point is
-                # s*(psi) = mu - nu cos(psi), mu = -hc/(n_z - G.n), nu = rc |e_z - G|_plane/(n_z - G.n): the ring's
-                # volume and torque are integrals over psi (_ring_integrals)
-                mu = -hc / pn
-                nu = rc * tz / pn
-                if mu + nu <= -half:
+                # s*(psi) = -(hc + rt cos(psi))/pn, rt = rc |e_z - G|_plane, pn = n_z - G.n (taken >= 0: the other
+                # way along the column where the surface is steeper than the floe): the ring's volume and torque
+                # are integrals over psi (_ring_integrals)
+                up = 1.0 if pn >= 0.0 else -1.0
+                slope = abs(pn)
+                rt = rc * tz
+                if -hc + rt + half * slope <= 0.0:  # every column dry
                     continue
-                if mu - nu >= half:
+                if -hc - rt - half * slope >= 0.0:  # every column wet
                     vs += 2.0 * half * area
                     continue
-                if -half < mu - nu and mu + nu < half:  # every column cut: i0 = pi mu, i1 = -pi nu/2,
-                    vs += area * (mu + half)  # i2 = pi (mu^2 + nu^2/2)
-                    a1 = -0.5 * area * rc * rc / pn
-                    a2 = 0.5 * area * (mu * mu - half * half + 0.5 * nu * nu)
+                if -half * slope < -hc - rt and -hc + rt < half * slope:  # every column cut (slope > 0):
+                    mu = -hc / slope  # i0 = pi mu, i1 = -pi nu/2, i2 = pi (mu^2 + nu^2/2), nu = rt/slope
+                    vs += area * (mu + half)
+                    a1 = -0.5 * area * rc * rc / slope
+                    a2 = 0.5 * area * (mu * mu - half * half + 0.5 * (rt / slope) ** 2)
                 else:
-                    i0, i1, i2 = _ring_integrals(mu, nu, half)
+                    i0, i1, i2 = _ring_integrals(hc, rt, slope, half)
                     vs += area * (i0 / math.pi + half)
                     # sum dV (lever): along the in-plane direction in which the ring rises, area rc i1/pi, and
                     # along n, area (i2 - pi half^2)/(2 pi) (the wet part's centroid at (c - half)/2 along n)
-                    a1 = area * rc * i1 / (math.pi * tz) if tz > 0.0 else 0.0
+                    a1 = area * rc * i1 / (math.pi * tz)
                     a2 = area * (i2 - math.pi * half * half) / (2.0 * math.pi)
-                lvx = a1 * (e1x * pe1 + e2x * pe2) + a2 * nx
-                lvy = a1 * (e1y * pe1 + e2y * pe2) + a2 * ny
+                lvx = a1 * (e1x * pe1 + e2x * pe2) + up * a2 * nx
+                lvy = a1 * (e1y * pe1 + e2y * pe2) + up * a2 * ny
                 tx += lvy
                 ty -= lvx
                 continue
             for s in range(nsec):
                 ox = rc * (cos_s[s] * e1x + sin_s[s] * e2x)
                 oy = rc * (cos_s[s] * e1y + sin_s[s] * e2y)
-                if plane:  # the column's mid-point's height above the surface, and its slope along n
-                    height = hc + rc * (cos_s[s] * pe1 + sin_s[s] * pe2)
-                    slope = pn
-                else:
-                    height = cz + rc * (cos_s[s] * e1z + sin_s[s] * e2z) - amp * math.cos(
-                        k * ((cx + ox) * cdir + (cy + oy) * sdir) - omega * t)
-                    slope = nz
-                if abs(slope) > 1e-9:
-                    sw = -height / slope
-                    if slope > 0:
+                # the wave's own elevation at the column's mid-point, level across the column
+                height = cz + rc * (cos_s[s] * e1z + sin_s[s] * e2z) - amp * math.cos(
+                    k * ((cx + ox) * cdir + (cy + oy) * sdir) - omega * t)
+                if abs(nz) > 1e-9:
+                    sw = -height / nz
+                    if nz > 0:
                         top = min(max(sw, -half), half)
                         length = top + half
                         sc = 0.5 * (top - half)
