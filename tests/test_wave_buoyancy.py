@@ -253,3 +253,31 @@ def test_a_small_floe_rides_a_wave_as_its_oscillator_says():
     assert math.hypot(fit[1], fit[2]) == pytest.approx(heave, abs=2e-3 * amp)
     assert heave / amp == pytest.approx(1.085, abs=0.002)
     assert 0.5 * (max(vx) - min(vx)) == pytest.approx(amp * omega * decay, rel=5e-3)
+
+
+def test_floes_start_lying_on_the_wave_and_turning_with_it():
+    """A generated field in a wave starts with each floe's normal along the surface's (-grad eta, 1) and its angular
+    velocity the rate at which that normal turns, a k w cos(th)/(1 + S^2) about (sin b, -cos b, 0) (S the slope),
+    to rounding; so a floe on the wave's steady motion does not start by pitching at its own period."""
+    from ilss.floes import generate_ice_field
+    from ilss.scenario import scenario_from_dict
+
+    amp, wavelength, beta = 0.5, 30.0, 30.0
+    sc = scenario_from_dict({
+        "domain": {"x_min": 0, "x_max": 60, "y_min": 0, "y_max": 60, "periodic_x": False, "periodic_y": False},
+        "ice": {"concentration": 0.5, "thickness_m": 0.4,
+                "diameter": {"distribution": "uniform", "mean_m": 3.0, "spread_m": 1.0, "min_m": 2.0, "max_m": 4.0}},
+        "water": {"depth_m": 200.0, "waves": {"height_m": 2 * amp, "length_m": wavelength, "direction_deg": beta}}})
+    floes, _ = generate_ice_field(sc)
+    k = 2 * math.pi / wavelength
+    omega = math.sqrt(G * k * math.tanh(k * 200.0))
+    c, s = math.cos(math.radians(beta)), math.sin(math.radians(beta))
+    theta = k * (floes.x[:, 0] * c + floes.x[:, 1] * s)
+    slope = -amp * k * np.sin(theta)
+    surface_normal = np.column_stack([-slope * c, -slope * s, np.ones_like(slope)]) / np.sqrt(1 + slope ** 2)[:, None]
+    qw, qx, qy, qz = floes.q.T
+    normal = np.column_stack([2 * (qx * qz + qw * qy), 2 * (qy * qz - qw * qx), 1 - 2 * (qx * qx + qy * qy)])
+    assert floes.n > 50 and np.abs(slope).max() > 0.9 * amp * k
+    assert np.allclose(normal, surface_normal, atol=1e-12)
+    turning = (amp * k * omega * np.cos(theta) / (1 + slope ** 2))[:, None] * np.array([s, -c, 0.0])
+    assert np.allclose(floes.w, turning, atol=1e-12)

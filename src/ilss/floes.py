@@ -192,9 +192,10 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
             z = r
     x = np.column_stack([centres, np.full(n, z)])
     v = np.tile(np.asarray(ice.drift_m_s, dtype=float), (n, 1))
+    q = w = None
     if scenario.water.enabled and ice.z_m is None and scenario.water.waves.height_m > 0:
-        _ride_waves(scenario, x, v)
-    floes = FloeSet.from_arrays(R, r, ice.density_kg_m3, x, v=v)
+        q, w = _ride_waves(scenario, x, v)
+    floes = FloeSet.from_arrays(R, r, ice.density_kg_m3, x, q=q, v=v, w=w)
     return floes, packed.concentration
 
 
@@ -218,8 +219,12 @@ def airy_wave(scenario: Scenario) -> tuple[float, float, float, float, float, fl
     return 0.5 * wv.height_m, k, omega, math.cos(b), math.sin(b), wat.depth_m
 
 
-def _ride_waves(scenario: Scenario, x: np.ndarray, v: np.ndarray) -> None:
-    """Start floes on the wave: centre raised by eta(x, y, 0), velocity plus the orbital velocity."""
+def _ride_waves(scenario: Scenario, x: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start floes on the wave: centre raised by eta(x, y, 0), velocity plus the orbital velocity. Returns the
+    orientations q (n, 4) that lay each floe on the surface, its normal along (-S k_hat, 1) (S = -a k sin(th) the
+    slope along the wave's direction k_hat = (cos b, sin b), th = k.x at t = 0), a turn by atan(S) about
+    (sin b, -cos b, 0), and the angular velocities w = dS/dt/(1 + S^2) (sin b, -cos b, 0) with which that slope
+    turns, dS/dt = a k w cos(th) [rad/s]."""
     from .kernels.hydro import wave_state
 
     amp, k, omega, c, s, depth = airy_wave(scenario)
@@ -227,3 +232,9 @@ def _ride_waves(scenario: Scenario, x: np.ndarray, v: np.ndarray) -> None:
         eta, u, vv, w, *_ = wave_state(x[i, 0], x[i, 1], x[i, 2], 0.0, amp, k, omega, c, s, depth)
         x[i, 2] += eta
         v[i] += (u, vv, w)
+    theta = k * (x[:, 0] * c + x[:, 1] * s)  # at t = 0
+    slope = -amp * k * np.sin(theta)  # d eta along the wave's direction
+    half_angle = 0.5 * np.arctan(slope)  # the normal (-slope k_hat, 1) turned from e_z about (s, -c, 0)
+    q = np.column_stack([np.cos(half_angle), np.sin(half_angle)[:, None] * np.array([s, -c, 0.0])])
+    w = (amp * k * omega * np.cos(theta) / (1 + slope ** 2))[:, None] * np.array([s, -c, 0.0])
+    return q, w
