@@ -228,7 +228,6 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
                 area = math.pi * (rb * rb - ra * ra)
                 half = (_rim_volume(Ri, ri, ub) - _rim_volume(Ri, ri, ua)) / (2.0 * area)
             rc = 2.0 / 3.0 * (rb * rb * rb - ra * ra * ra) / (rb * rb - ra * ra)
-            da = area / nsec
             hc = h0 + curv * rc * rc  # the ring's centre height above its surface (the mean over the ring)
             if plane:
                 # the water line along the column at angle psi from the ring's highest point is
@@ -260,6 +259,7 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
                 tx += lvy
                 ty -= lvx
                 continue
+            da = area / nsec
             for s in range(nsec):
                 ox = rc * (cos_s[s] * e1x + sin_s[s] * e2x)
                 oy = rc * (cos_s[s] * e1y + sin_s[s] * e2y)
