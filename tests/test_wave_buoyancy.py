@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.special import j1, jv
 
-from ilss.kernels import hydro
+from ilss.kernels import hydro, integrate
 
 RHO, G = 1025.0, 9.81
 DIRECTION = (0.6, 0.8)  # cos, sin of the wave's direction
@@ -275,8 +275,8 @@ def test_floes_start_lying_on_the_wave_and_turning_with_it():
     theta = k * (floes.x[:, 0] * c + floes.x[:, 1] * s)
     slope = -amp * k * np.sin(theta)
     surface_normal = np.column_stack([-slope * c, -slope * s, np.ones_like(slope)]) / np.sqrt(1 + slope ** 2)[:, None]
-    qw, qx, qy, qz = floes.q.T
-    normal = np.column_stack([2 * (qx * qz + qw * qy), 2 * (qy * qz - qw * qx), 1 - 2 * (qx * qx + qy * qy)])
+    normal = np.empty((floes.n, 3))
+    integrate.update_normals(np.ascontiguousarray(floes.q), normal)
     assert floes.n > 50 and np.abs(slope).max() > 0.9 * amp * k
     assert np.allclose(normal, surface_normal, atol=1e-12)
     turning = (amp * k * omega * np.cos(theta) / (1 + slope ** 2))[:, None] * np.array([s, -c, 0.0])
