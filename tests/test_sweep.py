@@ -111,6 +111,52 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert run_case(cases(changed)[0], str(tmp_path / "other"))["status"] == "complete"
 
 
+def test_two_attempts_at_one_case_at_once_both_complete_and_spoil_nothing(tmp_path, monkeypatch):
+    """A worker the scheduler gives up on may still be running its case when the case is run again. Each attempt
+    writes into a folder of its own: with one shared file (and a reopen after every sample) the first attempt
+    failed with KeyError: 'sample' when the second replaced the file under it."""
+    import ilss.results
+
+    monkeypatch.setattr(ilss.results, "SYNC_EVERY_S", -1.0)  # reopen the file by its path after every sample
+    case = cases(load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]})))[0]
+    out = tmp_path / "out"
+    run_case(case, str(tmp_path / "compiled"))
+    results = {}
+
+    def attempt(k):
+        time.sleep(0.3 * k)
+        results[k] = run_case(case, str(out))
+
+    threads = [threading.Thread(target=attempt, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert [results[k]["status"] for k in range(2)] == ["complete", "complete"]
+    folder = out / case_dir(case["name"])
+    assert sorted(f.name for f in folder.iterdir()) == ["case.json", "loads_ship.csv", "results.nc"]
+    with xr.open_dataset(folder / "results.nc", engine="h5netcdf") as r:
+        assert r.attrs["status"] == "complete"
+        assert np.allclose(r["time"].values, 0.05 * np.arange(41))  # 2 s at 0.05 s, nothing lost or repeated
+
+
+def test_the_folder_of_a_killed_attempt_is_removed_and_a_live_one_kept(tmp_path):
+    fcntl = pytest.importorskip("fcntl")
+
+    case = cases(load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]}, run={"duration_s": 0.2})))[0]
+    folder = tmp_path / case_dir(case["name"])
+    killed, live = folder / ".attempt-killed", folder / ".attempt-live"
+    for f in (killed, live):
+        f.mkdir(parents=True)
+        (f / "results.nc").write_bytes(b"half written")
+    (killed / ".lock").touch()
+    with open(live / ".lock", "a") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)  # what a running attempt holds
+        assert run_case(case, str(tmp_path))["status"] == "complete"
+        assert not killed.exists() and (live / "results.nc").is_file()
+    assert sorted(f.name for f in folder.iterdir()) == [".attempt-live", "case.json", "loads_ship.csv", "results.nc"]
+
+
 def test_sweep_survives_a_worker_killed_in_the_middle(tmp_path, cluster):
     from distributed import Client
 

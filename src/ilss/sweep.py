@@ -12,8 +12,10 @@ A sweep file (TOML) names a base scenario and lists of values; the cases are the
     duration_s = 10.0               # overrides time.duration_s
 
 Each case runs in ``OUTDIR/<case name>/`` (``results.nc``, ``case.json``); a case whose results file
-is complete and holds the same scenario is not run again. ``run_sweep`` gathers the ice resistance of
-every case into one Dataset with a dimension per parameter (``OUTDIR/sweep.nc``).
+is complete and holds the same scenario is not run again. Each attempt at a case writes into a private folder
+and moves its files in at the end, so a worker killed mid-write or a case run twice at once spoils nothing.
+``run_sweep`` gathers the ice resistance of every case into one Dataset with a dimension per parameter
+(``OUTDIR/sweep.nc``).
 """
 
 from __future__ import annotations
@@ -25,8 +27,12 @@ import json
 import math
 import os
 import re
+import shutil
+import tempfile
 import time as wallclock
 import tomllib
+import uuid
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,6 +41,11 @@ import xarray as xr
 from pydantic import ValidationError
 
 from .scenario import Scenario, ScenarioError, builtin_scenario, load_scenario, scenario_from_dict
+
+try:
+    import fcntl
+except ImportError:  # Windows: no flock, so the folders of killed attempts are left in place
+    fcntl = None
 
 #: short parameter names and the scenario key each one sets
 ALIASES: dict[str, tuple] = {
@@ -50,6 +61,8 @@ LABELS = {"speed_m_s": "speed [m/s]", "concentration": "concentration [-]", "thi
           "diameter_m": "floe diameter [m]", "drift_m_s": "ice drift [m/s]"}
 #: environment of LocalCluster workers: one thread each (no oversubscription of the cores)
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+#: prefix of the private folder of one attempt at a case, inside the case's folder
+ATTEMPT_PREFIX = ".attempt-"
 _TOP_KEYS = ("base", "parameters", "run")
 _RUN_KEYS = ("duration_s",)
 
@@ -254,11 +267,52 @@ def _finished(path: Path, case: dict) -> bool:
         return False
 
 
+def _locked(path: Path):
+    """``path`` opened and locked exclusively (flock: the lock goes with the process that holds it, killed or not),
+    or None where another process holds it, or where there is no flock (Windows)."""
+    f = open(path, "a")
+    if fcntl is not None:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return f
+        except BlockingIOError:
+            pass
+    f.close()
+    return None
+
+
+@contextmanager
+def _attempt(folder: Path):
+    """A private folder in ``folder`` for one attempt at a case, locked while the attempt runs; at the end its files
+    are moved into ``folder``, results.nc last (so a complete results.nc appears at once or not at all).
+
+    Two attempts at the same case (a worker killed while writing; one the scheduler gave up on while it still ran)
+    so never write the same file. The folders of earlier attempts that no process holds any more are removed.
+    """
+    for old in folder.glob(ATTEMPT_PREFIX + "*"):
+        stale = _locked(old / ".lock")
+        if stale is not None:
+            stale.close()
+            shutil.rmtree(old, ignore_errors=True)
+    work = Path(tempfile.mkdtemp(prefix=ATTEMPT_PREFIX, dir=folder))
+    lock = _locked(work / ".lock")
+    try:
+        yield work
+    finally:
+        made = sorted((f for f in work.iterdir() if f.name != ".lock"), key=lambda f: f.name == "results.nc")
+        for f in made:
+            os.replace(f, folder / f.name)
+        if lock is not None:
+            lock.close()
+        shutil.rmtree(work, ignore_errors=True)
+
+
 def run_case(case: dict, outdir) -> dict:
     """Run one case in ``outdir/<case name>/`` (one Numba thread); never raises for a failed run.
 
     Returns {"name", "status": "complete" | "failed" | "skipped", "error", "seconds"}; "skipped" when the
-    folder already holds a complete results file of the same scenario. Also written to case.json.
+    folder already holds a complete results file of the same scenario. Also written to case.json. The run writes
+    into a private folder of its own (``_attempt``), so an attempt killed or duplicated spoils no other's files.
     """
     t0 = wallclock.perf_counter()
     folder = Path(outdir) / case_dir(case["name"])
@@ -270,17 +324,20 @@ def run_case(case: dict, outdir) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     for stale in (path, *folder.glob("loads_*.csv"), folder / "case.json"):
         stale.unlink(missing_ok=True)
-    try:
-        sc = scenario_from_dict(case["scenario"], f"case {case['name']}")
-        with Simulation(sc, threads=1, base_dir=case.get("base_dir")) as sim:
-            sim.reporters.append(ResultsReporter(sim, path))
-            sim.run()
-        status, error = "complete", None
-    except Exception as err:
-        status, error = "failed", f"{type(err).__name__}: {err}"
+    with _attempt(folder) as work:
+        try:
+            sc = scenario_from_dict(case["scenario"], f"case {case['name']}")
+            with Simulation(sc, threads=1, base_dir=case.get("base_dir")) as sim:
+                sim.reporters.append(ResultsReporter(sim, work / "results.nc"))
+                sim.run()
+            status, error = "complete", None
+        except Exception as err:
+            status, error = "failed", f"{type(err).__name__}: {err}"
     result = {"name": case["name"], "status": status, "error": error,
               "seconds": wallclock.perf_counter() - t0}
-    (folder / "case.json").write_text(json.dumps({**result, "values": case["values"]}, indent=1) + "\n")
+    record = folder / f".case.json-{uuid.uuid4().hex}"  # written whole, then renamed: never half a record
+    record.write_text(json.dumps({**result, "values": case["values"]}, indent=1) + "\n")
+    os.replace(record, folder / "case.json")
     return result
 
 
