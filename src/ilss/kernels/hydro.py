@@ -88,31 +88,44 @@ def _ring_integrals(hc, rt, pn, half):
 
 
 @nb.njit(cache=True, inline="always")
-def wave_ratio_cosh(k, z, depth):
-    """cosh(k(z+d))/sinh(k d), evaluated without overflow [-]."""
-    e = math.exp(-2.0 * k * depth)
-    return (math.exp(k * z) + math.exp(-k * (z + 2.0 * depth))) / (1.0 - e)
+def wave_ratios(k, z, depth):
+    """(cosh(k(z+d)), sinh(k(z+d)))/sinh(k d), evaluated without overflow (also for d = inf) [-]."""
+    up = math.exp(k * z)
+    down = math.exp(-k * (z + 2.0 * depth))
+    den = 1.0 - math.exp(-2.0 * k * depth)
+    return (up + down) / den, (up - down) / den
 
 
 @nb.njit(cache=True, inline="always")
-def wave_ratio_sinh(k, z, depth):
-    """sinh(k(z+d))/sinh(k d), evaluated without overflow [-]."""
-    e = math.exp(-2.0 * k * depth)
-    return (math.exp(k * z) - math.exp(-k * (z + 2.0 * depth))) / (1.0 - e)
-
-
-@nb.njit(cache=True, inline="always")
-def wave_surface(x, y, t, amp, k, omega, cdir, sdir):
-    """The Airy wave's surface about (x, y): eta(x + d) = eta + G.d - 2 c (d.k_hat)^2 + O(a (k d)^3).
-
-    Returns (eta [m], G = grad eta (2 components) [-], c = a k^2 cos(th)/4 [1/m]); the quadratic term's mean over a
-    circle of radius rho with axes e1, e2 is -c rho^2 ((e1.k_hat)^2 + (e2.k_hat)^2).
-    eta = a cos(th), G = -a k sin(th) (cos b, sin b), th = k (x cos b + y sin b) - w t, k_hat = (cos b, sin b).
-    """
+def wave_phase(x, y, t, k, omega, cdir, sdir):
+    """(cos th, sin th) of the Airy wave's phase th = k (x cos b + y sin b) - w t at (x, y) [-]."""
     th = k * (x * cdir + y * sdir) - omega * t
-    c = math.cos(th)
-    slope = -amp * k * math.sin(th)
+    return math.cos(th), math.sin(th)
+
+
+@nb.njit(cache=True, inline="always")
+def wave_surface(c, s, amp, k, cdir, sdir):
+    """The Airy wave's surface about a point of phase th (c = cos th, s = sin th):
+    eta(x + d) = eta + G.d - 2 q (d.k_hat)^2 + O(a (k d)^3).
+
+    Returns (eta [m], G = grad eta (2 components) [-], q = a k^2 cos(th)/4 [1/m]); the quadratic term's mean over a
+    circle of radius rho with axes e1, e2 is -q rho^2 ((e1.k_hat)^2 + (e2.k_hat)^2).
+    eta = a cos(th), G = -a k sin(th) (cos b, sin b), k_hat = (cos b, sin b).
+    """
+    slope = -amp * k * s
     return amp * c, slope * cdir, slope * sdir, 0.25 * amp * k * k * c
+
+
+@nb.njit(cache=True, inline="always")
+def wave_state_at(c, s, z, amp, k, omega, cdir, sdir, depth):
+    """Airy wave at depth z of a point of phase th (c = cos th, s = sin th): see wave_state."""
+    eta = amp * c
+    ch, sh = wave_ratios(k, min(z, eta), depth)
+    uh = amp * omega * ch * c
+    ah = amp * omega * omega * ch * s
+    w = amp * omega * sh * s
+    aw = -amp * omega * omega * sh * c
+    return eta, uh * cdir, uh * sdir, w, ah * cdir, ah * sdir, aw
 
 
 @nb.njit(cache=True)
@@ -121,22 +134,12 @@ def wave_state(x, y, z, t, amp, k, omega, cdir, sdir, depth):
 
     Returns (eta, u, v, w, dudt, dvdt, dwdt): elevation [m], orbital velocity [m/s],
     local acceleration [m/s^2]. u_h = a w cosh(k(z+d))/sinh(kd) cos(th),
-    w = a w sinh(k(z+d))/sinh(kd) sin(th), th = k (x cos b + y sin b) - w t.
+    w = a w sinh(k(z+d))/sinh(kd) sin(th), th = k (x cos b + y sin b) - w t; above the surface, the surface's.
     """
     if amp == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    th = k * (x * cdir + y * sdir) - omega * t
-    c = math.cos(th)
-    s = math.sin(th)
-    eta = amp * c
-    zz = min(z, eta)
-    ch = wave_ratio_cosh(k, zz, depth)
-    sh = wave_ratio_sinh(k, zz, depth)
-    uh = amp * omega * ch * c
-    ah = amp * omega * omega * ch * s
-    w = amp * omega * sh * s
-    aw = -amp * omega * omega * sh * c
-    return eta, uh * cdir, uh * sdir, w, ah * cdir, ah * sdir, aw
+    c, s = wave_phase(x, y, t, k, omega, cdir, sdir)
+    return wave_state_at(c, s, z, amp, k, omega, cdir, sdir, depth)
 
 
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
@@ -202,8 +205,11 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
         # relative to the surface
         plane = amp == 0.0 or k * reach <= plane_kr
         h0, gx, gy, curv = cz, 0.0, 0.0, 0.0
+        cph, sph = 1.0, 0.0  # the wave's phase at the centre (cos, sin), taken once for the buoyancy and the drag
+        if amp != 0.0:
+            cph, sph = wave_phase(cx, cy, t, k, omega, cdir, sdir)
         if amp != 0.0 and plane:
-            h0, gx, gy, curv = wave_surface(cx, cy, t, amp, k, omega, cdir, sdir)
+            h0, gx, gy, curv = wave_surface(cph, sph, amp, k, cdir, sdir)
             curv *= (e1x * cdir + e1y * sdir) ** 2 + (e2x * cdir + e2y * sdir) ** 2
             h0 = cz - h0
         pe1 = e1z - gx * e1x - gy * e1y
@@ -299,7 +305,9 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
             props[i, 2] = mass[i]
             continue
         # drag with the water velocity at the centre (current + orbital)
-        _, uw, vw, ww, ax, ay, az = wave_state(cx, cy, cz, t, amp, k, omega, cdir, sdir, depth)
+        uw = vw = ww = ax = ay = az = 0.0
+        if amp != 0.0:
+            _, uw, vw, ww, ax, ay, az = wave_state_at(cph, sph, cz, amp, k, omega, cdir, sdir, depth)
         ux = water_u[i, 0] + uw - v[i, 0]
         uy = water_u[i, 1] + vw - v[i, 1]
         uz = water_u[i, 2] + ww - v[i, 2]
