@@ -32,7 +32,7 @@ from ilss.empirical.hull import half_width, hull_section
 from ilss.hullforms import box, icebreaker_hull
 from ilss.loads import ice_resistance
 from ilss.mesh import write_ilss_hull
-from ilss.scenario import parse_scenario, scenario_from_dict
+from ilss.scenario import builtin_scenario, parse_scenario, scenario_from_dict
 from ilss.simulation import ResultsReporter, Simulation
 from ilss.structures import build_bodies
 
@@ -441,6 +441,13 @@ def test_fixed_structures_use_the_ice_speed_and_their_shapes():
         drift_m_s=[0.3, 0.4, 0.0], material={"youngs_modulus_Pa": 2e9})
     pile, jacket, up, down, plate = scenario_estimates(sc, [None] * 5)
     assert pile.inputs["v"] == "0.5 m/s"  # |(0.3, 0.4)|
+    # the ice's speed is its drift, not drift + current (the cone of the built-in 'level': both 0.5 m/s along x);
+    # ice at rest is carried by the current
+    assert scenario_estimates(builtin_scenario("level"), [None])[0].inputs["v"] == "0.5 m/s"
+    data = small_ship()
+    data["structures"] = [{"name": "pile", "shape": {"kind": "pile", "diameter_m": 1.0}}]
+    data["ice"]["drift_m_s"], data["water"] = [0.0, 0.0, 0.0], {"current_m_s": [0.0, -0.7, 0.0]}
+    assert scenario_estimates(scenario_from_dict(data), [None])[0].inputs["v"] == "0.7 m/s"
     iso = iso19906_crushing(diameter_m=1.0, thickness_m=0.3, reference_strength_Pa=1.8e6).value_N
     assert _by_method(pile)["ISO 19906 crushing"].value_N == pytest.approx(iso, rel=1e-12)
     assert _by_method(pile)["Korzhavin (1962)"].value_N == pytest.approx(

@@ -4,7 +4,8 @@ Inputs: h, sigma_f, sigma_c, E, nu and rho_i from ilss.material.ice_properties (
 [ice.material]); rho_w, g; mu = the structure's friction (default contact.friction_ice_structure);
 mu_i = contact.friction_ice_ice. Speed: a moving structure's speed at t = 0 (the constant speed, the
 initial speed of a self-propelled ship, the first value of a speed table); a fixed one the ice
-speed |ice.drift_m_s + water.current_m_s| in the horizontal. Methods by shape kind:
+speed in the horizontal: |ice.drift_m_s|, or where the ice starts at rest |water.current_m_s|, which
+carries it. Methods by shape kind:
 
 - icebreaker, file (ship hulls): Lindqvist and Riska. The icebreaker's L, B, T and angles are its
   shape parameters; a file hull's are measured on its mesh (ilss.empirical.hull), and so are L_bow and
@@ -73,7 +74,7 @@ class _Ice:
     rho_w: float
     g: float
     mu_i: float
-    speed: float  # |drift + current| in the horizontal
+    speed: float  # the ice's speed in the horizontal: its drift, or the current that carries it from rest
 
 
 def scenario_estimates(scenario: Scenario, meshes: list[TriMesh | None]) -> list[StructureEstimates]:
@@ -81,7 +82,9 @@ def scenario_estimates(scenario: Scenario, meshes: list[TriMesh | None]) -> list
     from ..material import ice_properties
 
     p = ice_properties(scenario)
-    drift = np.add(scenario.ice.drift_m_s, scenario.water.current_m_s)
+    drift = scenario.ice.drift_m_s
+    if math.hypot(drift[0], drift[1]) == 0.0:
+        drift = scenario.water.current_m_s
     ice = _Ice(p.thickness_m, p.flexural_strength_Pa, p.compressive_strength_Pa, p.youngs_modulus_Pa, p.poisson_ratio,
                p.density_kg_m3, scenario.water.density_kg_m3, scenario.gravity_m_s2,
                scenario.contact.friction_ice_ice, float(math.hypot(drift[0], drift[1])))
