@@ -1,6 +1,8 @@
 """Parameter sweeps on Dask: cases, a local cluster, a worker killed mid-case, reruns, failures, errors."""
 
 import importlib.util
+import errno
+import json
 import math
 import os
 import signal
@@ -134,7 +136,7 @@ def test_two_attempts_at_one_case_at_once_both_complete_and_spoil_nothing(tmp_pa
         t.join()
     assert [results[k]["status"] for k in range(2)] == ["complete", "complete"]
     folder = out / case_dir(case["name"])
-    assert sorted(f.name for f in folder.iterdir()) == ["case.json", "loads_ship.csv", "results.nc"]
+    assert sorted(f.name for f in folder.iterdir()) == [".lock", "case.json", "loads_ship.csv", "results.nc"]
     with xr.open_dataset(folder / "results.nc", engine="h5netcdf") as r:
         assert r.attrs["status"] == "complete"
         assert np.allclose(r["time"].values, 0.05 * np.arange(41))  # 2 s at 0.05 s, nothing lost or repeated
@@ -154,7 +156,34 @@ def test_the_folder_of_a_killed_attempt_is_removed_and_a_live_one_kept(tmp_path)
         fcntl.flock(held, fcntl.LOCK_EX)  # what a running attempt holds
         assert run_case(case, str(tmp_path))["status"] == "complete"
         assert not killed.exists() and (live / "results.nc").is_file()
-    assert sorted(f.name for f in folder.iterdir()) == [".attempt-live", "case.json", "loads_ship.csv", "results.nc"]
+    assert sorted(f.name for f in folder.iterdir()) == [".attempt-live", ".lock", "case.json", "loads_ship.csv",
+                                                         "results.nc"]
+
+
+def test_a_failed_attempt_leaves_a_complete_result_in_place_and_a_folder_without_flock_still_runs(tmp_path,
+                                                                                                    monkeypatch):
+    import ilss.sweep as sweep
+
+    case = cases(load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]}, run={"duration_s": 0.2})))[0]
+    folder = tmp_path / case_dir(case["name"])
+    assert run_case(case, str(tmp_path))["status"] == "complete"
+    complete = (folder / "results.nc").read_bytes()
+    # an attempt at the same case that started before the first finished, and then failed
+    work, held = sweep._start_attempt(folder)
+    (work / "results.nc").write_bytes(b"half written")
+    failed = {"name": case["name"], "status": "failed", "error": "RuntimeError: unstable", "seconds": 1.0}
+    assert sweep._finish_attempt(folder, work, held, case, failed) == failed
+    assert (folder / "results.nc").read_bytes() == complete and not work.exists()
+    assert json.loads((folder / "case.json").read_text())["status"] == "complete"
+    # NFS without lockd: flock fails with ENOLCK; the case runs without locks and removes no other folder
+    def no_lockd(f, how):
+        raise OSError(errno.ENOLCK, "No locks available")
+
+    monkeypatch.setattr(sweep.fcntl, "flock", no_lockd)
+    (folder / ".attempt-unknown").mkdir()
+    (folder / "results.nc").unlink()
+    assert run_case(case, str(tmp_path))["status"] == "complete"
+    assert (folder / ".attempt-unknown").is_dir() and (folder / "results.nc").is_file()
 
 
 def test_sweep_survives_a_worker_killed_in_the_middle(tmp_path, cluster):

@@ -21,6 +21,7 @@ and moves its files in at the end, so a worker killed mid-write or a case run tw
 from __future__ import annotations
 
 import copy
+import errno
 import hashlib
 import itertools
 import json
@@ -28,7 +29,6 @@ import math
 import os
 import re
 import shutil
-import tempfile
 import time as wallclock
 import tomllib
 import uuid
@@ -267,44 +267,93 @@ def _finished(path: Path, case: dict) -> bool:
         return False
 
 
-def _locked(path: Path):
-    """``path`` opened and locked exclusively (flock: the lock goes with the process that holds it, killed or not),
-    or None where another process holds it, or where there is no flock (Windows)."""
+class _NoFlock(Exception):
+    """The OS or the filesystem has no flock (Windows; NFS without lockd, Lustre mounted with noflock, ...)."""
+
+
+#: what flock raises where the filesystem does not support it
+_NO_FLOCK_ERRNO = {errno.ENOLCK, errno.ENOSYS, errno.EOPNOTSUPP, errno.EINVAL}
+
+
+def _lock(path: Path, wait: bool = False):
+    """``path`` opened and locked exclusively with flock, whose lock goes with the process that holds it (killed or
+    not): the open file, or None where another process holds it (``wait=False``). Raises _NoFlock where there is no
+    flock, OSError where the file cannot be opened."""
+    if fcntl is None:
+        raise _NoFlock("no fcntl")
     f = open(path, "a")
-    if fcntl is not None:
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            return f
-        except BlockingIOError:
-            pass
-    f.close()
-    return None
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        return f
+    except BlockingIOError:
+        f.close()
+        return None
+    except OSError as err:
+        f.close()
+        if err.errno in _NO_FLOCK_ERRNO:
+            raise _NoFlock(str(err)) from err
+        raise
 
 
 @contextmanager
-def _attempt(folder: Path):
-    """A private folder in ``folder`` for one attempt at a case, locked while the attempt runs; at the end its files
-    are moved into ``folder``, results.nc last (so a complete results.nc appears at once or not at all).
-
-    Two attempts at the same case (a worker killed while writing; one the scheduler gave up on while it still ran)
-    so never write the same file. The folders of earlier attempts that no process holds any more are removed.
-    """
-    for old in folder.glob(ATTEMPT_PREFIX + "*"):
-        stale = _locked(old / ".lock")
-        if stale is not None:
-            stale.close()
-            shutil.rmtree(old, ignore_errors=True)
-    work = Path(tempfile.mkdtemp(prefix=ATTEMPT_PREFIX, dir=folder))
-    lock = _locked(work / ".lock")
+def _case_lock(folder: Path):
+    """The case folder's own lock (``folder/.lock``), held briefly while attempts start and finish; nothing where
+    there is no flock."""
     try:
-        yield work
+        held = _lock(folder / ".lock", wait=True)
+    except _NoFlock:
+        held = None
+    try:
+        yield
     finally:
-        made = sorted((f for f in work.iterdir() if f.name != ".lock"), key=lambda f: f.name == "results.nc")
-        for f in made:
-            os.replace(f, folder / f.name)
-        if lock is not None:
-            lock.close()
+        if held is not None:
+            held.close()
+
+
+def _start_attempt(folder: Path):
+    """A new private folder ``folder/.attempt-<id>`` for one attempt at a case, and its flock (None where there is
+    no flock). The folders of earlier attempts that no process holds any more (their workers were killed) are
+    removed; without flock none is (it cannot tell a dead attempt from a live one)."""
+    with _case_lock(folder):
+        for old in folder.glob(ATTEMPT_PREFIX + "*"):
+            try:
+                stale = _lock(old / ".lock") if old.is_dir() else None
+            except (_NoFlock, OSError):  # no flock, or another user's folder: leave it
+                stale = None
+            if stale is not None:
+                stale.close()
+                shutil.rmtree(old, ignore_errors=True)
+        work = folder / f"{ATTEMPT_PREFIX}{uuid.uuid4().hex}"
+        work.mkdir()
+        try:
+            held = _lock(work / ".lock")
+        except _NoFlock:
+            held = None
+    return work, held
+
+
+def _finish_attempt(folder: Path, work: Path, held, case: dict, result: dict) -> dict:
+    """Move the attempt's files (its record case.json among them) into the case's folder, results.nc last, in place
+    of what an earlier attempt left there, so that a complete results.nc appears whole or not at all; then remove
+    the attempt's folder. A failed attempt moves nothing where the folder already holds a complete result (another
+    attempt at the same case finished first). Returns the result, "failed" if the files could not be moved."""
+    try:
+        with _case_lock(folder):
+            if result["status"] == "complete" or not _finished(folder / "results.nc", case):
+                (work / "case.json").write_text(json.dumps({**result, "values": case["values"]}, indent=1) + "\n")
+                made = {f.name for f in work.iterdir()} - {".lock"}
+                for old in (folder / "results.nc", *folder.glob("loads_*.csv"), folder / "case.json"):
+                    if old.name not in made:
+                        old.unlink(missing_ok=True)
+                for name in sorted(made, key=lambda n: n == "results.nc"):
+                    os.replace(work / name, folder / name)
+    except OSError as err:
+        result = {**result, "status": "failed", "error": f"its files could not be moved into {folder}: {err}"}
+    finally:
+        if held is not None:
+            held.close()
         shutil.rmtree(work, ignore_errors=True)
+    return result
 
 
 def run_case(case: dict, outdir) -> dict:
@@ -312,32 +361,33 @@ def run_case(case: dict, outdir) -> dict:
 
     Returns {"name", "status": "complete" | "failed" | "skipped", "error", "seconds"}; "skipped" when the
     folder already holds a complete results file of the same scenario. Also written to case.json. The run writes
-    into a private folder of its own (``_attempt``), so an attempt killed or duplicated spoils no other's files.
+    into a private folder of its own (``_start_attempt``, ``_finish_attempt``), so an attempt killed, interrupted or
+    run twice at once spoils no other's files.
     """
     t0 = wallclock.perf_counter()
     folder = Path(outdir) / case_dir(case["name"])
-    path = folder / "results.nc"
-    if _finished(path, case):
+    if _finished(folder / "results.nc", case):
         return {"name": case["name"], "status": "skipped", "error": None, "seconds": 0.0}
     from .simulation import ResultsReporter, Simulation
 
-    folder.mkdir(parents=True, exist_ok=True)
-    for stale in (path, *folder.glob("loads_*.csv"), folder / "case.json"):
-        stale.unlink(missing_ok=True)
-    with _attempt(folder) as work:
-        try:
-            sc = scenario_from_dict(case["scenario"], f"case {case['name']}")
-            with Simulation(sc, threads=1, base_dir=case.get("base_dir")) as sim:
-                sim.reporters.append(ResultsReporter(sim, work / "results.nc"))
-                sim.run()
-            status, error = "complete", None
-        except Exception as err:
-            status, error = "failed", f"{type(err).__name__}: {err}"
-    result = {"name": case["name"], "status": status, "error": error,
-              "seconds": wallclock.perf_counter() - t0}
-    record = folder / f".case.json-{uuid.uuid4().hex}"  # written whole, then renamed: never half a record
-    record.write_text(json.dumps({**result, "values": case["values"]}, indent=1) + "\n")
-    os.replace(record, folder / "case.json")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        work, held = _start_attempt(folder)
+    except OSError as err:
+        return {"name": case["name"], "status": "failed", "error": f"{folder}: {err}",
+                "seconds": wallclock.perf_counter() - t0}
+    status, error = "failed", "interrupted"
+    try:
+        sc = scenario_from_dict(case["scenario"], f"case {case['name']}")
+        with Simulation(sc, threads=1, base_dir=case.get("base_dir")) as sim:
+            sim.reporters.append(ResultsReporter(sim, work / "results.nc"))
+            sim.run()
+        status, error = "complete", None
+    except Exception as err:
+        status, error = "failed", f"{type(err).__name__}: {err}"
+    finally:  # also on KeyboardInterrupt: what was written is kept
+        result = _finish_attempt(folder, work, held, case, {
+            "name": case["name"], "status": status, "error": error, "seconds": wallclock.perf_counter() - t0})
     return result
 
 
