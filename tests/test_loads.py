@@ -8,7 +8,7 @@ import xarray as xr
 
 from ilss.cli import main
 from ilss.floes import FloeSet
-from ilss.loads import ice_resistance, panel_pressure, steady_start
+from ilss.loads import ice_resistance, load_direction, panel_pressure, steady_start
 from ilss.scenario import Motion, scenario_from_dict
 from ilss.simulation import LoadsCsv, ResultsReporter, Simulation
 from ilss.structures import Body, submerged
@@ -72,6 +72,20 @@ def test_ship_run_writes_loads_to_the_results_file_and_csv(tmp_path):
     assert np.all(total_n >= 0) and total_n.max() > 0
     mean_p, peak_p = panel_pressure(ds)
     assert np.all(peak_p >= mean_p - 1e-9) and peak_p.max() > 0
+
+
+def test_a_fixed_structure_reports_its_load_along_the_ice_velocity_not_drift_plus_current():
+    """The ice's velocity over the ground is ice.drift_m_s (or the current that carries ice that starts at rest);
+    the current is the water's velocity over the ground, not one to add to the drift."""
+    data = small_ship()
+    data["structures"][0]["motion"] = {"kind": "fixed"}
+    fixed = xr.Dataset({"structure_heading": ("structure", [0.0]),
+                        "structure_origin": (("sample", "structure", "xyz"), np.zeros((3, 1, 3)))})
+    for drift, current, along in (([0.3, 0.4, 0.0], [1.0, 0.0, 0.0], [0.6, 0.8, 0.0]),
+                                  ([0.0, 0.0, 0.0], [0.0, -0.7, 0.0], [0.0, -1.0, 0.0])):
+        data["ice"]["drift_m_s"], data["water"] = drift, {"current_m_s": current}
+        e, how = load_direction(fixed, 0, scenario_from_dict(data))
+        assert how == "drift" and e == pytest.approx(along, abs=1e-15)
 
 
 def test_resistance_statistics_of_a_synthetic_signal(tmp_path):

@@ -97,13 +97,13 @@ def ice_resistance(results) -> list[Resistance]:
 
 
 def load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
-    """Unit vector of the reported load: minus the heading for a moving body, the ice drift for a fixed one."""
+    """Unit vector of the reported load: minus the heading for a moving body, the ice's horizontal velocity for a
+    fixed one (Scenario.ice_velocity_h: its drift, or the current that carries it from rest)."""
     heading = _direction(float(ds["structure_heading"].values[k]))
     origin = ds["structure_origin"].values[:, k]
     if np.ptp(origin @ heading) > 0:
         return -heading, "-heading"
-    drift = np.asarray(sc.water.current_m_s, float) + np.asarray(sc.ice.drift_m_s, float)
-    drift[2] = 0.0
+    drift = np.array([*sc.ice_velocity_h(), 0.0])
     if np.linalg.norm(drift) == 0:
         return -heading, "-heading"
     return drift / np.linalg.norm(drift), "drift"

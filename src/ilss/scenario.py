@@ -373,7 +373,8 @@ class IcebreakerShape(_Section):
     """The built-in parametric icebreaker hull (body frame: x forward, origin at midship, z = 0 at the waterline)."""
 
     kind: Literal["icebreaker"] = "icebreaker"
-    length_m: float = Field(167.0, gt=1, le=500, description="Length between perpendiculars [m].")
+    length_m: float = Field(167.0, gt=1, le=500, description="Overall length, transom to the stem at deck [m]; the "
+                            "waterline length is length_m - (depth_m - draught_m)/tan(stem_angle_deg).")
     beam_m: float = Field(22.6, gt=0.2, le=100, description="Waterline beam [m].")
     draught_m: float = Field(9.0, gt=0.1, le=40, description="Design draught [m].")
     depth_m: float = Field(13.5, gt=0.2, le=60, description="Moulded depth, keel to deck [m]; above the draught.")
@@ -569,6 +570,14 @@ class Scenario(_Section):
         if len(set(names)) != len(names):
             raise ValueError(f"structure names must be unique, got {names}")
         return self
+
+    def ice_velocity_h(self) -> tuple[float, float]:
+        """The ice's horizontal velocity [m/s]: ice.drift_m_s, or water.current_m_s where the ice starts at rest
+        (the current carries it). Both are velocities over the ground, so they are not added."""
+        vx, vy = self.ice.drift_m_s[:2]
+        if vx == 0.0 and vy == 0.0:
+            vx, vy = self.water.current_m_s[:2]
+        return float(vx), float(vy)
 
     def to_toml(self) -> str:
         """The scenario as TOML text (None values left out)."""

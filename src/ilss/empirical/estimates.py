@@ -82,12 +82,9 @@ def scenario_estimates(scenario: Scenario, meshes: list[TriMesh | None]) -> list
     from ..material import ice_properties
 
     p = ice_properties(scenario)
-    drift = scenario.ice.drift_m_s
-    if math.hypot(drift[0], drift[1]) == 0.0:
-        drift = scenario.water.current_m_s
     ice = _Ice(p.thickness_m, p.flexural_strength_Pa, p.compressive_strength_Pa, p.youngs_modulus_Pa, p.poisson_ratio,
                p.density_kg_m3, scenario.water.density_kg_m3, scenario.gravity_m_s2,
-               scenario.contact.friction_ice_ice, float(math.hypot(drift[0], drift[1])))
+               scenario.contact.friction_ice_ice, math.hypot(*scenario.ice_velocity_h()))
     out = []
     for st, mesh in zip(scenario.structures, meshes, strict=True):
         mu = scenario.contact.friction_ice_structure if st.friction is None else st.friction
