@@ -23,7 +23,7 @@ def main(out: Path) -> None:
     sweep = load_sweep(here / "sweep.toml")
     print(f"{len(cases(sweep))} cases:", ", ".join(c["name"] for c in cases(sweep)))
 
-    # %% 2. Run every case on a local Dask cluster (one worker per core); a second call runs nothing new
+    # %% 2. Run every case on a local Dask cluster (two workers); a second call runs nothing new
     ds = run_sweep(sweep, out, workers=2, progress=False)
     print(ds[["resistance_mean", "resistance_std"]].to_dataframe())
 
