@@ -19,7 +19,7 @@ from ilss.hullforms import icebreaker_hull
 from ilss.loads import ice_resistance
 from ilss.mesh import write_ilss_hull
 from ilss.scenario import ScenarioError, parse_scenario
-from ilss.sweep import WORKER_ENV, case_dir, cases, load_sweep, plot_sweep, run_case, run_sweep
+from ilss.sweep import WORKER_ENV, case_dir, cases, collect, load_sweep, plot_sweep, run_case, run_sweep
 
 
 def tiny_ship(**kw) -> dict:
@@ -108,6 +108,10 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert np.array_equal(again["resistance_mean"].values, ds["resistance_mean"].values)
     # run_case alone skips too
     assert run_case(case, str(out))["status"] == "skipped"
+    # nor is it in the Dataset gathered from the folders (their records say complete, of the other scenario)
+    other = load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5, 1.0], "concentration": [0.3, 0.5]},
+                                   run={"duration_s": 1.0}, name="c.toml"))
+    assert (collect(other, out)["status"].values == "missing").all()
     # a changed sweep (another duration) is not mistaken for the finished one
     changed = load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]}, run={"duration_s": 1.0}, name="b.toml"))
     assert run_case(cases(changed)[0], str(tmp_path / "other"))["status"] == "complete"
@@ -164,6 +168,8 @@ def test_a_failed_attempt_leaves_a_complete_result_in_place_and_a_folder_without
                                                                                                     monkeypatch):
     import ilss.sweep as sweep
 
+    pytest.importorskip("fcntl")
+
     case = cases(load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]}, run={"duration_s": 0.2})))[0]
     folder = tmp_path / case_dir(case["name"])
     assert run_case(case, str(tmp_path))["status"] == "complete"
@@ -172,7 +178,7 @@ def test_a_failed_attempt_leaves_a_complete_result_in_place_and_a_folder_without
     work, held = sweep._start_attempt(folder)
     (work / "results.nc").write_bytes(b"half written")
     failed = {"name": case["name"], "status": "failed", "error": "RuntimeError: unstable", "seconds": 1.0}
-    assert sweep._finish_attempt(folder, work, held, case, failed) == failed
+    assert sweep._finish_attempt(folder, work, held, case, failed) == {**failed, "status": "skipped", "error": None}
     assert (folder / "results.nc").read_bytes() == complete and not work.exists()
     assert json.loads((folder / "case.json").read_text())["status"] == "complete"
     # NFS without lockd: flock fails with ENOLCK; the case runs without locks and removes no other folder

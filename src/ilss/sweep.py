@@ -29,6 +29,7 @@ import math
 import os
 import re
 import shutil
+import threading
 import time as wallclock
 import tomllib
 import uuid
@@ -295,19 +296,26 @@ def _lock(path: Path, wait: bool = False):
         raise
 
 
+#: this process's attempts: their folders (which no scan here removes, where flock is emulated per process, as on
+#: NFS, and a thread's lock does not keep another thread of the same process out) and a lock between its threads
+_LIVE: set[Path] = set()
+_THREADS = threading.Lock()
+
+
 @contextmanager
 def _case_lock(folder: Path):
-    """The case folder's own lock (``folder/.lock``), held briefly while attempts start and finish; nothing where
-    there is no flock."""
-    try:
-        held = _lock(folder / ".lock", wait=True)
-    except _NoFlock:
-        held = None
-    try:
-        yield
-    finally:
-        if held is not None:
-            held.close()
+    """The case folder's own lock (``folder/.lock``; and between this process's threads), held briefly while
+    attempts start and finish; only the threads' where there is no flock."""
+    with _THREADS:
+        try:
+            held = _lock(folder / ".lock", wait=True)
+        except _NoFlock:
+            held = None
+        try:
+            yield
+        finally:
+            if held is not None:
+                held.close()
 
 
 def _start_attempt(folder: Path):
@@ -316,8 +324,10 @@ def _start_attempt(folder: Path):
     removed; without flock none is (it cannot tell a dead attempt from a live one)."""
     with _case_lock(folder):
         for old in folder.glob(ATTEMPT_PREFIX + "*"):
+            if old in _LIVE or not old.is_dir():
+                continue
             try:
-                stale = _lock(old / ".lock") if old.is_dir() else None
+                stale = _lock(old / ".lock")
             except (_NoFlock, OSError):  # no flock, or another user's folder: leave it
                 stale = None
             if stale is not None:
@@ -329,6 +339,7 @@ def _start_attempt(folder: Path):
             held = _lock(work / ".lock")
         except _NoFlock:
             held = None
+        _LIVE.add(work)
     return work, held
 
 
@@ -336,22 +347,29 @@ def _finish_attempt(folder: Path, work: Path, held, case: dict, result: dict) ->
     """Move the attempt's files (its record case.json among them) into the case's folder, results.nc last, in place
     of what an earlier attempt left there, so that a complete results.nc appears whole or not at all; then remove
     the attempt's folder. A failed attempt moves nothing where the folder already holds a complete result (another
-    attempt at the same case finished first). Returns the result, "failed" if the files could not be moved."""
+    attempt at the same case finished first: the case is "skipped"). Returns the result, "failed" if the files
+    could not be moved."""
     try:
+        record = json.dumps({**result, "values": case["values"]}, indent=1) + "\n"
         with _case_lock(folder):
-            if result["status"] == "complete" or not _finished(folder / "results.nc", case):
-                (work / "case.json").write_text(json.dumps({**result, "values": case["values"]}, indent=1) + "\n")
+            if result["status"] != "complete" and _finished(folder / "results.nc", case):
+                result = {**result, "status": "skipped", "error": None}
+            else:
+                (work / "case.json").write_text(record)
                 made = {f.name for f in work.iterdir()} - {".lock"}
                 for old in (folder / "results.nc", *folder.glob("loads_*.csv"), folder / "case.json"):
                     if old.name not in made:
                         old.unlink(missing_ok=True)
                 for name in sorted(made, key=lambda n: n == "results.nc"):
                     os.replace(work / name, folder / name)
-    except OSError as err:
-        result = {**result, "status": "failed", "error": f"its files could not be moved into {folder}: {err}"}
+    except Exception as err:
+        result = {**result, "status": "failed",
+                  "error": f"its files could not be moved into {folder}: {type(err).__name__}: {err}"}
     finally:
         if held is not None:
             held.close()
+        with _THREADS:
+            _LIVE.discard(work)
         shutil.rmtree(work, ignore_errors=True)
     return result
 
@@ -500,7 +518,14 @@ def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.
             res = {"status": "skipped" if _finished(folder / "results.nc", case) else "missing", "error": None,
                    "seconds": math.nan}
             if res["status"] == "missing" and (folder / "case.json").is_file():
-                res = json.loads((folder / "case.json").read_text())
+                try:
+                    record = json.loads((folder / "case.json").read_text())
+                except (OSError, ValueError):
+                    record = res
+                # only a failure is taken from the record: one that says complete, whose results file is not a
+                # complete one of this scenario, is of results gone or of another scenario ("missing")
+                if record.get("status") == "failed":
+                    res = record
         status[idx], error[idx] = res["status"], res.get("error") or ""
         seconds[idx] = math.nan if res.get("seconds") is None else res["seconds"]
         if res["status"] not in ("complete", "skipped"):
