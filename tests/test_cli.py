@@ -121,3 +121,99 @@ def test_sweep_command_refuses_a_bad_sweep_file(tmp_path, capsys):
     assert main(["sweep", str(bad), "-o", str(tmp_path / "out")]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert "sweep.toml" in err and "concentraton" in err
+
+
+def _tiny_run(tmp_path, name="out"):
+    """A 0.1 s run of the default field in a 40 m box: its results file."""
+    sc = tmp_path / "tiny.toml"
+    sc.write_text("[domain]\nx_max = 40.0\ny_max = 40.0\n[time]\nduration_s = 0.1\n[output]\nframe_interval_s = 0.05\n")
+    assert main(["run", str(sc), "-o", str(tmp_path / name), "-q"]) == 0
+    return tmp_path / name / "results.nc"
+
+
+def test_no_command_writes_over_its_input_or_an_existing_file_unasked(tmp_path, capsys):
+    results = _tiny_run(tmp_path)
+    before = results.read_bytes()
+    assert main(["export", str(results), "--3da", str(results)]) == EXIT_BAD_INPUT
+    assert main(["report", str(results), "-o", str(results)]) == EXIT_BAD_INPUT
+    assert results.read_bytes() == before and "would overwrite the input" in capsys.readouterr().err
+    params = tmp_path / "PARAMS"
+    params.write_text("Experiment duration 30\n")
+    mine = tmp_path / "mine.toml"
+    mine.write_text("# my scenario\n")
+    assert main(["convert", str(params), "-o", str(params)]) == EXIT_BAD_INPUT
+    assert main(["convert", str(params), "-o", str(mine)]) == EXIT_BAD_INPUT
+    assert params.read_text() == "Experiment duration 30\n" and mine.read_text() == "# my scenario\n"
+    assert "--overwrite" in capsys.readouterr().err
+    assert main(["convert", str(params), "-o", str(mine), "--overwrite"]) == 0 and "[time]" in mine.read_text()
+    # a demo replaces another demo's results, not those of the user's scenario (refused before anything runs)
+    assert main(["demo", "drift", "-o", str(results.parent), "-q"]) == EXIT_BAD_INPUT
+    assert results.read_bytes() == before and "exists" in capsys.readouterr().err
+    from ilss.cli import _demo_run
+    from ilss.scenario import builtin_scenario
+    from ilss.simulation import ResultsReporter, Simulation
+
+    with Simulation(builtin_scenario("cone"), threads=1) as sim:
+        ResultsReporter(sim, tmp_path / "demo.nc").close("complete")
+    assert _demo_run(tmp_path / "demo.nc") and not _demo_run(results) and not _demo_run(tmp_path / "none.nc")
+
+
+def test_overwrite_keeps_the_checkpoint_of_a_run_when_the_new_scenario_is_refused(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "results.nc").write_bytes(b"earlier results")
+    (out / "checkpoint.npz").write_bytes(b"earlier checkpoint")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[domain]\nx_max = 40.0\ny_max = 40.0\n[time]\nduration_s = 1.0\ndt_s = 0.5\n")
+    assert main(["run", str(bad), "-o", str(out), "-q", "--overwrite"]) == EXIT_BAD_INPUT
+    assert "dt_s" in capsys.readouterr().err
+    assert (out / "checkpoint.npz").read_bytes() == b"earlier checkpoint"
+    # a checkpoint that is not one is refused with its name, not a traceback
+    assert main(["run", str(bad), "-o", str(out), "-q", "--resume"]) == EXIT_BAD_INPUT
+    assert "checkpoint.npz: unreadable checkpoint" in capsys.readouterr().err
+
+
+def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_path, capsys):
+    import h5py
+
+    results = _tiny_run(tmp_path)
+    text, truncated, foreign = tmp_path / "text.nc", tmp_path / "cut.nc", tmp_path / "other.nc"
+    text.write_text("not a results file\n")
+    truncated.write_bytes(results.read_bytes()[:4000])
+    with h5py.File(foreign, "w") as f:
+        f["x"] = [1.0, 2.0]
+    for path in (text, truncated, foreign):
+        for argv in (["report", str(path)], ["export", str(path), "--3da", str(tmp_path / "A")],
+                     ["export", str(path), "--vtk", str(tmp_path / "pv")]):
+            assert main(argv) == EXIT_BAD_INPUT, argv
+            err = capsys.readouterr().err
+            assert str(path) in err and "expected a results.nc written by 'ilss run'" in err
+    assert main(["report", str(results), "--start", "100"]) == EXIT_BAD_INPUT
+    assert "allowed 0 <= start < 0.1 s" in capsys.readouterr().err
+    assert main(["verify", "nosuch"]) == EXIT_BAD_INPUT
+    assert "no check named nosuch; allowed: " in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("toml, expected", [
+    ("[time]\nduration_s = inf\n", "line 2: key 'time.duration_s' = inf: Input should be a finite number"),
+    ('[ice]\nfield = "level"\nthickness_m = 0.3\n[ice.region]\nx_min = 0.0\nx_max = 0.5\n',
+     "holds 0 element(s) of ice.level.element_diameter_m"),
+    ("[domain]\nx_max = 10.0\ny_max = 10.0\n[ice.diameter]\nmean_m = 4.0\nmax_m = 8.0\n",
+     "ice field: the largest floe drawn from ice.diameter, 5.27426 m does not fit the 10 m x extent"),
+    ('[[structures]]\nname = "jacket"\n[structures.shape]\nkind = "multi_leg"\n'
+     "leg_positions_m = [\n  [0.0, 0.0],\n  [4.0, 0.0]\n]\ndiameter_m = -1.0\n",  # an item alone on its line
+     "line 9: key 'structures.0.shape.diameter_m'"),
+])
+def test_scenarios_refused_with_the_key_and_line(tmp_path, capsys, toml, expected):
+    sc = tmp_path / "s.toml"
+    sc.write_text(toml)
+    assert main(["check", str(sc)]) == EXIT_BAD_INPUT
+    assert expected in capsys.readouterr().err
+
+
+def test_a_sweep_whose_cases_fail_exits_non_zero(tmp_path, capsys):
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text('[base]\n[[base.structures]]\nname = "ship"\nshape = { kind = "file", path = "none.stl" }\n'
+                     '[parameters]\nseed = [1]\n[run]\nduration_s = 0.1\n')
+    assert main(["sweep", str(sweep), "-o", str(tmp_path / "out"), "--workers", "1"]) == 1
+    assert "1 of 1 cases failed" in capsys.readouterr().err and (tmp_path / "out" / "sweep.nc").is_file()

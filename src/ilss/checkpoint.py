@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import tomllib
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ import tomli_w
 
 from .floes import FloeSet
 from .mesh import TriMesh
-from .scenario import parse_scenario
+from .scenario import ScenarioError, parse_scenario
 from .structures import Body
 
 #: attributes rebuilt from the scenario, not saved (objects and tables that construction recreates; "disk", which
@@ -86,9 +87,13 @@ def load_checkpoint(path, threads: int | None = None):
     """(Simulation at the saved step, outputs dict) from a checkpoint written by save_checkpoint."""
     from .simulation import Simulation
 
-    with np.load(Path(path)) as npz:
-        data = {k: npz[k] for k in npz.files}
-    meta = json.loads(data.pop("meta").tobytes().decode())
+    try:
+        with np.load(Path(path)) as npz:
+            data = {k: npz[k] for k in npz.files}
+        meta = json.loads(data.pop("meta").tobytes().decode())
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as err:
+        raise ScenarioError(f"{path}: unreadable checkpoint ({type(err).__name__}: {err}); start the run afresh "
+                            "(without --resume, with --overwrite)") from err
     text = meta["scenario"]
     if "sheet_heave_model" not in text:  # from before the coupled water: each element's own heave added mass
         data_toml = tomllib.loads(text)

@@ -39,8 +39,8 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
         if path.exists() and not overwrite:
             raise ScenarioError(f"{path} exists: choose another output folder (-o), pass --overwrite, or --resume "
                                 "to continue it from its last checkpoint")
-        ckpt.unlink(missing_ok=True)
         sim = Simulation(scenario, threads=threads, base_dir=base_dir)
+        ckpt.unlink(missing_ok=True)  # only now: a scenario refused above leaves the old run resumable
         results = ResultsReporter(sim, path)
     if view:
         _start_viewer(path, con)
@@ -80,6 +80,28 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
                   f"kinetic energy {et + er:.4g} J, {sim.rebuilds} neighbour-list builds")
         _print_resistance(con, path)
     return 0
+
+
+def _demo_run(path: Path) -> bool:
+    """Whether path is a results file of a built-in scenario (a demo replaces another demo's results, not a run of
+    the user's)."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r", locking=False) as f:
+            stored = f.attrs.get("scenario")
+        stored = stored.decode() if isinstance(stored, bytes) else stored
+    except OSError:
+        return False
+    return any(stored == builtin_scenario(name).to_toml() for name in builtin_scenarios())
+
+
+def _refuse_overwriting_input(output, *inputs) -> None:
+    """An output that is one of the command's inputs would destroy it: refused."""
+    out = Path(output).resolve()
+    for given in inputs:
+        if given is not None and Path(given).resolve() == out:
+            raise ScenarioError(f"{output}: the output would overwrite the input {given}; choose another file")
 
 
 def _resume(scenario: Scenario, outdir: Path, threads: int | None, con):
@@ -148,6 +170,9 @@ def _verify(only: list[str] | None) -> int:
 
     from .verification import CHECKS
 
+    unknown = sorted(set(only or ()) - set(CHECKS))
+    if unknown:
+        raise ScenarioError(f"ilss verify: no check named {', '.join(unknown)}; allowed: {', '.join(CHECKS)}")
     table = Table(title="ILSS-DEM physics verification")
     for col in ("case", "quantity", "expected", "computed", "error", "tolerance", "pass"):
         table.add_column(col, justify="right" if col in ("expected", "computed", "error", "tolerance") else "left")
@@ -183,6 +208,8 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("name", nargs="?", default="default", help="built-in scenario name")
     d.add_argument("-o", "--output", default="demo-out", help="output folder (default: demo-out)")
     d.add_argument("--threads", type=int, default=None)
+    d.add_argument("--overwrite", action="store_true",
+                   help="replace the results of a run that is not a demo (a demo's are replaced anyway)")
     d.add_argument("--list", action="store_true", help="list the built-in scenarios")
     d.add_argument("--resume", action="store_true", help="continue the demo in the output folder from its checkpoint")
     d.add_argument("-q", "--quiet", action="store_true")
@@ -201,6 +228,7 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("params", help="the original program's parameter file")
     k.add_argument("hull", nargs="?", default=None, help="hull file (ILSS format, STL, OBJ, PLY)")
     k.add_argument("-o", "--output", default=None, help="scenario file to write (default: print it)")
+    k.add_argument("--overwrite", action="store_true", help="replace an existing scenario file")
     rp = sub.add_parser("report", help="HTML load report of a results file, and a statistics table")
     rp.add_argument("results", help="results file (results.nc)")
     rp.add_argument("-o", "--output", default=None, help="HTML file (default: report.html beside the results)")
@@ -230,7 +258,8 @@ def main(argv: list[str] | None = None) -> int:
                 for name, text in builtin_scenarios().items():
                     print(f"{name:12s} {text}")
                 return 0
-            return _run(builtin_scenario(args.name), Path(args.output), args.threads, args.quiet, overwrite=True,
+            return _run(builtin_scenario(args.name), Path(args.output), args.threads, args.quiet,
+                        args.overwrite or _demo_run(Path(args.output) / "results.nc"),
                         resume=args.resume, command=f"ilss demo {args.name}", view=args.view)
         if args.command == "check":
             return _check(args.scenario)
@@ -253,6 +282,11 @@ def main(argv: list[str] | None = None) -> int:
             ds = run_sweep(load_sweep(args.sweep), out, scheduler=args.scheduler, workers=args.workers)
             plots = plot_sweep(ds, out)
             print(f"wrote {out / 'sweep.nc'} and {', '.join(str(p) for p in plots)}")
+            failed = int((ds["status"].values == "failed").sum())
+            if failed:
+                print(f"error: {failed} of {ds['status'].size} cases failed (their errors: the 'error' variable of "
+                      f"{out / 'sweep.nc'}); running the sweep again retries them", file=sys.stderr)
+                return 1
             return 0
         if args.command == "view":
             return _view(Path(args.file))
@@ -264,6 +298,10 @@ def main(argv: list[str] | None = None) -> int:
             from .io.params import convert
 
             hull = args.hull
+            if args.output:
+                _refuse_overwriting_input(args.output, args.params, args.hull)
+                if Path(args.output).exists() and not args.overwrite:
+                    raise ScenarioError(f"{args.output} exists: choose another file (-o) or pass --overwrite")
             if hull and args.output:  # the scenario finds its mesh relative to its own folder
                 hull = os.path.relpath(os.path.abspath(hull), os.path.dirname(os.path.abspath(args.output)))
             text = convert(args.params, hull)
@@ -296,7 +334,7 @@ def _bad_input() -> tuple[type[Exception], ...]:
     from .io.threeda import ThreeDAError
     from .mesh import MeshError
 
-    return ScenarioError, ParamsError, ThreeDAError, MeshError, FileNotFoundError
+    return ScenarioError, ParamsError, ThreeDAError, MeshError, OSError
 
 
 def _report(results: Path, output: str | None, start: float | None) -> int:
@@ -305,10 +343,19 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     from rich.table import Table
 
     from .report import build_report, summary_rows
+    from .results import check_results_file
 
-    if not results.exists():
-        raise FileNotFoundError(f"{results}: no such results file")
-    html = build_report(results, Path(output) if output else results.with_name("report.html"), start)
+    check_results_file(results)
+    if start is not None:
+        import h5py
+
+        with h5py.File(results, "r", locking=False) as f:
+            end = float(f["time"][-1]) if f["time"].shape[0] else 0.0
+        if not 0.0 <= start < end:
+            raise ScenarioError(f"--start {start:g}: allowed 0 <= start < {end:g} s, the end of the run in {results}")
+    html_path = Path(output) if output else results.with_name("report.html")
+    _refuse_overwriting_input(html_path, results)
+    html = build_report(results, html_path, start)
     rows = summary_rows(results, start)
     if rows:
         table = Table(title="Loads over the steady window")
@@ -368,13 +415,15 @@ def _start_viewer(results: Path, con) -> None:
 
 def _export(results: Path, threeda: str | None, vtk_dir: str | None) -> int:
     """ilss export: the results file as 3DA and/or ParaView files."""
-    if not results.exists():
-        raise FileNotFoundError(f"{results}: no such results file")
+    from .results import check_results_file
+
+    check_results_file(results)
     if threeda is None and vtk_dir is None:
         raise ScenarioError("ilss export: say what to write: --3da FILE and/or --vtk DIR")
     if threeda is not None:
         from .io.threeda import export_3da
 
+        _refuse_overwriting_input(threeda, results)
         frames = export_3da(results, threeda)
         print(f"wrote {threeda}: {frames} frames (3DA ANIMATION)")
     if vtk_dir is not None:

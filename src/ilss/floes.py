@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioError
 
 
 def volume(R, r):
@@ -177,8 +177,13 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
                             ice.concentration * (x1 - x0) * (y1 - y0))
     full = (x0, x1, y0, y1) == (dom.x_min, dom.x_max, dom.y_min, dom.y_max)
     fill = d.fill_min_m if d.fill_min_m is not None else max(ice.thickness_m, 0.5 * d.min_m)
-    packed = place_disks(rng, diam, x0, x1, y0, y1, periodic_x=dom.periodic_x and full,
-                         periodic_y=dom.periodic_y and full, fill_min_diameter_m=fill, fill_max_diameter_m=d.max_m)
+    try:
+        packed = place_disks(rng, diam, x0, x1, y0, y1, periodic_x=dom.periodic_x and full,
+                             periodic_y=dom.periodic_y and full, fill_min_diameter_m=fill, fill_max_diameter_m=d.max_m)
+    except ValueError as err:  # the packing's own names, said in the scenario's keys
+        text = str(err).replace("fill_max_diameter_m", "ice.diameter.max_m").replace(
+            "largest diameter", "the largest floe drawn from ice.diameter,")
+        raise ScenarioError(f"ice field: {text}") from err
     order = spatial_order(packed.centres, packed.diameters, x0, y0)
     centres, diameters = packed.centres[order], packed.diameters[order]
     r = ice.thickness_m / 2

@@ -132,6 +132,9 @@ def _elements(scenario: Scenario, rng, x0, x1, y0, y1) -> tuple[np.ndarray, np.n
     d = lev.element_diameter_m
     if lev.lattice == "hexagonal":
         centres = hexagonal_centres(x0, x1, y0, y1, d)
+        if len(centres) < 2:
+            raise ScenarioError(f"ice.region {x1 - x0:g} m x {y1 - y0:g} m holds {len(centres)} element(s) of "
+                                f"ice.level.element_diameter_m = {d:g} m: make the region wider than two elements")
         diameters = np.full(len(centres), d)
         coverage = math.pi / (2 * math.sqrt(3.0))
     else:

@@ -34,8 +34,12 @@ class Resistance:
 
 
 def open_results(results) -> xr.Dataset:
-    """A results file path (opened with h5netcdf) or an already open Dataset."""
-    return results if isinstance(results, xr.Dataset) else xr.open_dataset(results, engine="h5netcdf")
+    """A results file path (checked, then opened with h5netcdf) or an already open Dataset."""
+    from .results import check_results_file
+
+    if isinstance(results, xr.Dataset):
+        return results
+    return xr.open_dataset(check_results_file(results, frames=False), engine="h5netcdf")
 
 
 def _direction(heading_deg: float) -> np.ndarray:

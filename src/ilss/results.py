@@ -101,6 +101,29 @@ _STRUCTURE_SERIES = {
 }
 
 
+def check_results_file(path, frames: bool = True) -> Path:
+    """``path`` if it is a results file written by ``ilss run`` (HDF5 with the run's scenario attribute, samples and,
+    if ``frames``, frames); otherwise an error naming it: missing, truncated, not HDF5, or another program's NetCDF
+    file."""
+    import h5py
+
+    from .scenario import ScenarioError
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such results file")
+    expected = "expected a results.nc written by 'ilss run'"
+    try:
+        with h5py.File(path, "r", locking=False) as f:
+            ok = "scenario" in f.attrs and "time" in f and ("frame_time" in f or not frames)
+    except OSError as err:
+        raise ScenarioError(f"{path}: unreadable ({err}); {expected}") from err
+    if not ok:
+        raise ScenarioError(f"{path}: not an ILSS-DEM results file (no scenario attribute, samples"
+                            f"{' or frames' if frames else ''}); {expected}")
+    return path
+
+
 class ResultsFile:
     """Writer of one run's results; frames and samples are appended and flushed as they come."""
 

@@ -28,7 +28,7 @@ class ScenarioError(ValueError):
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
 
 
 class Wall(_Section):
@@ -584,6 +584,12 @@ class Scenario(_Section):
         return tomli_w.dumps(self.model_dump(exclude_none=True))
 
 
+def _bracket_balance(line: str) -> int:
+    """Opening minus closing brackets of a TOML line, outside its strings."""
+    bare = re.sub(r'"[^"]*"|\'[^\']*\'', "", line)
+    return bare.count("[") - bare.count("]")
+
+
 def _key_line(text: str, loc: tuple) -> int | None:
     """1-based line of the TOML key at ``loc`` (e.g. ('structures', 1, 'shape', 'kind')), if found.
 
@@ -595,8 +601,12 @@ def _key_line(text: str, loc: tuple) -> int | None:
         return None
     counts: dict[tuple, int] = {}
     current: list = []
+    depth = 0  # open brackets of a value that goes on over lines (an item alone on a line is no table header)
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
+        inside, depth = depth > 0, depth + _bracket_balance(line)
+        if inside:
+            continue
         header = re.fullmatch(r"(\[\[?)\s*([^\]]+?)\s*\]\]?", line)
         if header:
             names = [p.strip().strip('"') for p in header.group(2).split(".")]
@@ -607,6 +617,7 @@ def _key_line(text: str, loc: tuple) -> int | None:
                 current.append(name)
                 if tuple(names[:k + 1]) in counts:
                     current.append(counts[tuple(names[:k + 1])])
+            depth = 0
             if current == target or current[:-1] == target and isinstance(current[-1], int):
                 return number
             continue

@@ -14,6 +14,7 @@ import h5py
 import numpy as np
 
 from .data import Animation, Frame, StructureMesh, wall_plates
+from ..results import check_results_file
 
 #: times at or above this are taken as HDF5 fill values, not data [s]
 _FILL = 1e30
@@ -103,7 +104,7 @@ def open_results(path) -> Animation:
     """The run in a results file, as far as it is written."""
     from ..scenario import parse_scenario
 
-    path = Path(path)
+    path = check_results_file(path)
     with h5py.File(path, "r", locking=False) as f:
         nf = _complete(f["frame_time"][:])
         ns = _complete(f["time"][:]) if "time" in f else 0
