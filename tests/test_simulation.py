@@ -154,6 +154,18 @@ def test_floating_field_stays_afloat():
     assert np.all(frac > 0.5) and np.median(frac) == pytest.approx(920 / 1025, abs=0.05)
 
 
+def test_floes_whose_cores_intersect_are_pushed_apart_along_the_centre_line():
+    """Cores that intersect (overlap >= r_i + r_j) have no closest-point normal: the pair is pushed apart along the
+    line between the centres (here horizontal), not vertically, and counted as a deep contact."""
+    sc = make_scenario({"gravity_m_s2": 0.0}, wet=False)
+    floes = FloeSet.from_arrays([1.75, 1.75], [0.25, 0.25], 920.0, [[0.0, 0.0, 0.0], [2.0, 0.5, 0.0]])
+    sim = Simulation(sc, floes, threads=1)
+    f = sim.contact_forces()
+    along = np.array([2.0, 0.5, 0.0]) / np.hypot(2.0, 0.5)
+    assert np.linalg.norm(f[1]) > 0 and f[1] / np.linalg.norm(f[1]) == pytest.approx(along, abs=1e-12)
+    assert f[0] == pytest.approx(-f[1], rel=1e-12) and sim.deep_contacts == 1
+
+
 def test_sphere_in_box_with_walls_settles_on_floor():
     sc = make_scenario({"domain": {"walls": [{"point": [0, 0, 0], "normal": [0, 0, 1]}]},
                         "gravity_m_s2": 9.81, "contact": {"normal_stiffness_N_m": 1e6}}, wet=False)

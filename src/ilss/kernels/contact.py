@@ -221,7 +221,7 @@ def pair_forces(pi, pj, skip, hist, x, v, w, nrm, props, box, periodic, kt_ratio
                 hist[p, 1] = 0.0
                 hist[p, 2] = 0.0
                 continue
-            if dist == 0.0:
+            if d2 == 0.0:
                 # coincident centres: no direction to push along, use the vertical
                 nx, ny, nz = 0.0, 0.0, 1.0
                 deep += 1.0
@@ -236,10 +236,7 @@ def pair_forces(pi, pj, skip, hist, x, v, w, nrm, props, box, periodic, kt_ratio
             else:
                 # cores intersect: no closest-point normal; push apart along the centre line
                 dd = math.sqrt(d2)
-                if dd > 0.0:
-                    nx, ny, nz = dx / dd, dy / dd, dz / dd
-                else:
-                    nx, ny, nz = 0.0, 0.0, 1.0
+                nx, ny, nz = dx / dd, dy / dd, dz / dd
                 deep += 1.0
             ncont += 1.0
             if delta > worst * (ri + rj):
