@@ -536,8 +536,9 @@ class Loads(_Section):
     """How structure loads are summarised."""
 
     steady_start_s: float | None = Field(
-        None, ge=0, description="Start of the steady window for the ice resistance [s]; default: when the "
-        "whole structure is inside the ice field's extent (a ship fully in the ice), else the second half.")
+        None, ge=0, description="Start of the steady window for the ice load [s]; default: for a moving structure "
+        "the first sample with all of it past the ice field's leading edge (a ship fully in the ice) if that comes "
+        "before 80 % of the run, else the second half; for a fixed one its first contact.")
     pressure_window_s: float = Field(0.1, gt=0, description="Window of the time-averaged panel pressure [s].")
 
 
