@@ -516,7 +516,8 @@ class Simulation:
         return int(self.wall_stats[:, 0].sum()) if self.n_walls else 0
 
     def reset_overlap(self) -> None:
-        """Start a new window for max_overlap_fraction (run() does this after each guard check)."""
+        """Start a new window for max_overlap_fraction (the ResultsReporter does this at each time-series
+        sample; without one the window runs from the start)."""
         self.pair_stats[:, 1] = 0.0
         self.wall_stats[:, 1] = 0.0
         self.structure_stats[:, 1] = 0.0
