@@ -465,7 +465,7 @@ def test_point_load_on_a_floating_sheet_breaks_it_at_the_plate_stress_next_to_th
     low, high = breaking_load(d / 2), breaking_load(math.sqrt(3) / 2 * d)
     t0 = sim.time
     load = _load_steps(sim, [centre], lambda t: 0.25 * high * (t - t0), 6.0, 1.0)  # from 0: no shock
-    assert load is not None, "the sheet did not break at 1.4 times the expected load"
+    assert load is not None, "the sheet did not break at 1.5 times the upper expected load"
     assert 0.9 * low < load < 1.1 * high
     bi, bj = sim.bonds.bi, sim.bonds.bj
     near = np.concatenate([[centre], bj[bi == centre], bi[bj == centre]])

@@ -123,6 +123,7 @@ def test_results_file_gives_frames_structures_boundaries_and_loads(results):
     assert fr.position.shape == (a.n_floes, 3) and fr.quaternion.shape == (a.n_floes, 4)
     with h5py.File(results, "r", locking=False) as f:  # as the Animation, which holds the file open
         has = {name: name in f for name in ("contact_force", "cluster")}
+    assert has == {"contact_force": True, "cluster": False}  # every run writes the forces; this one has no bonds
     assert (fr.force is not None) == has["contact_force"] and (fr.cluster is not None) == has["cluster"]
     if has["contact_force"]:
         assert fr.force.shape == (a.n_floes, 3)

@@ -46,8 +46,9 @@ def test_same_seed_same_threads_bit_identical():
     assert sim.contacts > 10
     for a, b in zip(*runs):
         assert np.array_equal(a, b)
-    other = Simulation(field_scenario(seed=12), threads=1)
-    assert not np.array_equal(other.x, runs[0][0][: len(other.x)]) or len(other.x) != len(runs[0][0])
+    # another seed, another field (compared as generated, before any step)
+    first, other = (Simulation(field_scenario(seed=s), threads=1).x for s in (11, 12))
+    assert len(first) != len(other) or not np.array_equal(first, other)
 
 
 def test_one_and_two_threads_bit_identical(monkeypatch):
@@ -148,10 +149,17 @@ def test_results_file_complete(tmp_path):
 
 
 def test_floating_field_stays_afloat():
-    sim = Simulation(field_scenario(), threads=1)
-    sim.step(int(2.0 / sim.dt))
-    frac = sim.vsub / sim.vol  # submerged fraction, rho_i/rho_w = 0.898 at rest
-    assert np.all(frac > 0.5) and np.median(frac) == pytest.approx(920 / 1025, abs=0.05)
+    """Submerged fraction rho_i/rho_w = 0.8976 at rest: in calm water every floe within 3e-3 after 2 s of
+    drifting in the current and colliding (measured 3e-5 for the median); in a 0.5 m wave the median within 0.01
+    (measured 0.005), each within 0.15 (heaving). With rho_w = 1000 instead of 1025 it would be 0.92."""
+    calm = field_scenario()
+    calm.water.waves.height_m = 0.0
+    for sc, median_tol, each_tol in ((calm, 3e-3, 3e-3), (field_scenario(), 0.01, 0.15)):
+        sim = Simulation(sc, threads=1)
+        sim.step(int(2.0 / sim.dt))
+        frac = sim.vsub / sim.vol
+        assert np.median(frac) == pytest.approx(920 / 1025, abs=median_tol)
+        assert np.abs(frac - 920 / 1025).max() < each_tol
 
 
 def test_floes_whose_cores_intersect_are_pushed_apart_along_the_centre_line():

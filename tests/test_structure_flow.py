@@ -44,7 +44,7 @@ def test_double_body_flow_of_a_sphere_matches_the_dipole(sphere_flow, radii, exa
     d[:, 2] = -np.abs(d[:, 2])
     p = radii * A * d
     exact = _moving_sphere_flow(p)
-    assert np.abs(sphere_flow.velocity(p, (1.0, 0.0)) - exact).max() < exact_tol
+    assert np.linalg.norm(sphere_flow.velocity(p, (1.0, 0.0)) - exact, axis=1).max() < exact_tol
     wu, wa = np.zeros_like(p), np.zeros_like(p)
     add_structure_flow(p, sphere_flow.field, sphere_flow.lo, sphere_flow.step, np.zeros(3), 1.0, 0.0,
                        np.array([1.0, 0.0, 0.0]), np.zeros(3), wu, wa)

@@ -1,6 +1,5 @@
 """Parameter sweeps on Dask: cases, a local cluster, a worker killed mid-case, reruns, failures, errors."""
 
-import importlib.util
 import errno
 import json
 import math
@@ -84,8 +83,7 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert np.isfinite(ds["resistance_mean"].values).all() and (ds["resistance_mean"].values > 0).all()
     assert np.isfinite(ds["resistance_std"].values).all()
     assert (ds["resistance_peak"].values >= ds["resistance_mean"].values).all()
-    if importlib.util.find_spec("ilss.analysis.statistics"):  # the optional extras of the statistics module
-        assert (ds["resistance_p99"].values >= ds["resistance_p95"].values).all()
+    assert (ds["resistance_p99"].values > ds["resistance_p95"].values).all()
     # each entry is that case's own results file, run with that case's values
     case = next(c for c in cases(sweep) if c["values"] == {"speed_m_s": 1.0, "concentration": 0.3})
     results = out / case_dir(case["name"]) / "results.nc"

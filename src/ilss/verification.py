@@ -122,7 +122,8 @@ def check_heave_period() -> list[Check]:
     m = 920.0 * float(volume(R, r))
     ma = cm * 1025.0 * submerged_volume_level(R, r, d)
     exp = 2 * math.pi * math.sqrt((m + ma) / (1025.0 * 9.81 * math.pi * rwl**2))
-    return [Check("heave period", "T = 2 pi sqrt((m + m_a)/(rho_w g A_wp))", exp, period, 0.05, unit="s")]
+    # 1 % (measured 0.26 %): the added mass C_m rho_w V_sub is 18 % of the mass, so half of it would be 4.5 % off
+    return [Check("heave period", "T = 2 pi sqrt((m + m_a)/(rho_w g A_wp))", exp, period, 0.01, unit="s")]
 
 
 def check_righting() -> list[Check]:
@@ -274,7 +275,9 @@ def check_waves() -> list[Check]:
         sim.step()
         zs.append(sim.x[0, 2])
     heave = 0.5 * (max(zs) - min(zs))
-    return [Check("floe in waves", f"heave amplitude, H = {H:g} m, lambda = {lam:g} m", z_amp, heave, 0.03,
+    # 0.5 % (measured 6e-5): without the water's acceleration in the added mass it is 0.6 % off, riding the
+    # surface 3 %
+    return [Check("floe in waves", f"heave amplitude, H = {H:g} m, lambda = {lam:g} m", z_amp, heave, 0.005,
                   unit="m")]
 
 
@@ -323,7 +326,7 @@ def check_friction_slope() -> list[Check]:
         exp = 9.81 * (math.sin(th) - mu * math.cos(th))
         if exp > 0:
             acc = 2 * (disp - v0 * dt) / dt**2
-            out.append(Check("friction on a slope", f"{deg:g} deg > atan(mu): acceleration", exp, acc, 0.02,
+            out.append(Check("friction on a slope", f"{deg:g} deg > atan(mu): acceleration", exp, acc, 0.005,
                              unit="m/s2"))
         else:
             out.append(Check("friction on a slope", f"{deg:g} deg < atan(mu): creep in 1 s", 0.0, disp, 1e-4,
