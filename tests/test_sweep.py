@@ -121,17 +121,29 @@ def test_two_attempts_at_one_case_at_once_both_complete_and_spoil_nothing(tmp_pa
     failed with KeyError: 'sample' when the second replaced the file under it."""
     import ilss.results
 
+    import ilss.simulation
+
     monkeypatch.setattr(ilss.results, "SYNC_EVERY_S", -1.0)  # reopen the file by its path after every sample
     case = cases(load_sweep(write_sweep(tmp_path, {"speed_m_s": [0.5]})))[0]
     out = tmp_path / "out"
     run_case(case, str(tmp_path / "compiled"))
-    results = {}
+    results, reached = {}, [threading.Event(), threading.Event()]
+    report = ilss.simulation.ResultsReporter.report
+
+    def report_and_meet(self, sim):
+        """At the 10th sample each attempt waits for the other: both are then writing at once."""
+        report(self, sim)
+        if sim.step_count == 10 * self.series_every:
+            k = int(threading.current_thread().name[-1])
+            reached[k].set()
+            assert reached[1 - k].wait(120), "the other attempt never got this far"
+
+    monkeypatch.setattr(ilss.simulation.ResultsReporter, "report", report_and_meet)
 
     def attempt(k):
-        time.sleep(0.3 * k)
         results[k] = run_case(case, str(out))
 
-    threads = [threading.Thread(target=attempt, args=(k,)) for k in range(2)]
+    threads = [threading.Thread(target=attempt, args=(k,), name=f"attempt-{k}") for k in range(2)]
     for t in threads:
         t.start()
     for t in threads:
