@@ -9,7 +9,7 @@ import xarray as xr
 from ilss.cli import main
 from ilss.floes import FloeSet
 from ilss.loads import ice_resistance, load_direction, panel_pressure, steady_start
-from ilss.scenario import Motion, scenario_from_dict
+from ilss.scenario import Motion, parse_scenario, scenario_from_dict
 from ilss.simulation import LoadsCsv, ResultsReporter, Simulation
 from ilss.structures import Body, submerged
 from ilss.hullforms import box, icebreaker_hull
@@ -67,9 +67,16 @@ def test_ship_run_writes_loads_to_the_results_file_and_csv(tmp_path):
     assert np.allclose(rows[:, 1:4], ds["structure_force"].values[:, 0], rtol=1e-8, atol=1e-6)
     assert np.allclose(rows[:, 7], ds["structure_contacts"].values[:, 0])
     assert rows[:, 7].max() > 0  # the bow met the ice
-    # panel forces add up to the normal part of the load: never more than the total force magnitude
+    # the panels' normal forces F_n and the load F = sum of the contacts' (F_n m + friction, |friction| <= mu F_n):
+    # |F| <= sqrt(1 + mu^2) sum F_n, equal when every contact slides the same way (here: 0.995 |F| = sum F_n);
+    # a sum much above |F| would need contacts pressing against each other, which this bow meets nowhere
+    mu = parse_scenario(ds.attrs["scenario"]).contact.friction_ice_structure
     total_n = ds["panel_normal_force"].values.sum(axis=1)
-    assert np.all(total_n >= 0) and total_n.max() > 0
+    load = np.linalg.norm(ds["structure_force"].values[:, 0], axis=1)
+    touching = total_n > 0
+    assert touching.sum() > 10 and np.all(total_n >= 0)
+    ratio = total_n[touching] / load[touching]
+    assert np.all(ratio >= 1 / np.sqrt(1 + mu ** 2) - 1e-9) and np.all(ratio < 1.5)
     mean_p, peak_p = panel_pressure(ds)
     assert np.all(peak_p >= mean_p - 1e-9) and peak_p.max() > 0
 
