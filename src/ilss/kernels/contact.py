@@ -1,10 +1,11 @@
 """Contact forces: floe-floe pairs and floe-wall contacts (linear spring-dashpot, Coulomb-capped spring).
 
-Normal:      F_n = max(0, K_n delta - C_n v_n),  C_n = 2 zeta sqrt(m* K_n)   (Ji et al. 2013),
+Normal:      F_n = max(0, K_n delta - C_n v_n) [N],  C_n = 2 zeta sqrt(m* K_n) [kg/s]   (Ji et al. 2013),
              zeta chosen so that the clipped contact gives the set restitution e exactly.
-Tangential:  xi <- rotate(xi) + v_t dt,  F_t = -K_t xi,  |F_t| <= mu F_n  (Cundall & Strack 1979;
-             frame rotation after Luding 2008), K_t = ratio K_n.
-The spring xi lives in the pair history; floe springs k_i = E h_i combine as the harmonic
+Tangential:  xi <- rotate(xi) + v_t dt [m],  F_t = -K_t xi [N],  |F_t| <= mu F_n  (Cundall & Strack 1979;
+             frame rotation after Luding 2008), K_t = ratio K_n [N/m].
+delta [m] the overlap, v_n [m/s] the normal approach speed, m* [kg].
+The spring xi lives in the pair history; floe springs k_i = E h_i [N/m] combine as the harmonic
 mean K_n = 2 k_i k_j/(k_i + k_j) (= k_i for equal floes); a wall uses K = factor k_i.
 The damping mass is m* = m_i' m_j'/(m_i' + m_j') with m' = m + m_a, the mass the integrator
 moves, so the set restitution holds in water too (m* = m_i' at a wall).
@@ -299,7 +300,8 @@ def pair_forces(pi, pj, skip, hist, x, v, w, nrm, props, box, periodic, kt_ratio
 @nb.njit(cache=True, parallel=True, fastmath=FAST)
 def wall_forces(x, v, w, nrm, R, r, m, kf, wall_p, wall_n, wall_mu, factor, kt_ratio, zeta, dt,
                 hist, force, torque, wall_force, stats):
-    """Floe-plane contacts. K = factor k_i, m* = m_i (with added mass); hist (N, W, 3) per floe and wall.
+    """Floe-plane contacts. K = factor k_i [N/m], m* = m_i (with added mass) [kg]; hist (N, W, 3) per floe and wall,
+    the tangential springs [m]; force, torque [N, N m].
 
     wall_force[i, k] receives the force of floe i on wall k (for the wall loads);
     stats[i] = (contacts of floe i, its largest delta/r since stats[i, 1] was last reset).

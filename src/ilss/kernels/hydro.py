@@ -154,19 +154,19 @@ def hydro_forces(x, q, v, w, R, rim, r, vol, rho_w, g, water_u, water_a, t, amp,
       radius R (level ice carrying its cell); submerged length from the local eta, which is the wave's own at
       each column where k (R + r) > plane_kr, and else its Taylor expansion about the centre (the tangent plane
       and, per ring, the mean of the curvature term: wave_surface);
-      F_b = rho_w g V_sub e_z, tau_b = sum (x_k - x) x dF_k.
+      F_b = rho_w g V_sub e_z [N], tau_b = sum (x_k - x) x dF_k [N m] (V_sub [m^3], rho_w [kg/m^3], g [m/s^2]).
     - relative water velocity u_rel = u_water + u_wave(x) - v, u_water the current plus the flow round the
       structures at the floe's centre (water_u, (N, 3)), whose acceleration water_a (N, 3) acts as the waves' does;
-      horizontal: F = 1/2 rho_w (Cd A_form + Cs A_wet) |u_h| u_h, A_form = D d_sub (D the outer diameter),
+      horizontal: F = 1/2 rho_w (Cd A_form + Cs A_wet) |u_h| u_h [N], A_form = D d_sub [m^2] (D the outer diameter),
       d_sub = V_sub/A_plan;
       vertical: F = 1/2 rho_w Cz A_wet |u_z| u_z; A_plan = V/(2r), A_wet = A_plan min(1, 2 V_sub/V).
-    - drag moment M = -1/2 Cdm rho_w A_wet (D/2)^3 |w| w (the ILSS form made dimensionally a moment).
+    - drag moment M = -1/2 Cdm rho_w A_wet (D/2)^3 |w| w [N m] (the ILSS form made dimensionally a moment).
     - wave inertia (Froude-Krylov + added mass): rho_w V_sub (1 + Cm) du_wave/dt horizontally,
       Cm rho_w V_sub dw_wave/dt vertically (the vertical Froude-Krylov force is the buoyancy at eta);
       the flow's: rho_w V_sub (1 + Cm) water_a in all three directions; vertically the heave added mass m_az
       below adds m_az (dw_wave/dt + water_a_z).
-    - added mass m_a = Cm rho_w V_sub (used by the integrator); props[i, 2] = m + m_a, the mass
-      that the contact damping sees; and vertically m_az = rho_w A_wet L_a with L_a = heave_length[i]
+    - added mass m_a = Cm rho_w V_sub [kg] (used by the integrator); props[i, 2] = m + m_a, the mass
+      that the contact damping sees; and vertically m_az = rho_w A_wet L_a [kg] with L_a = heave_length[i] [m]
       (bonded ice: the water under the sheet, docs/physics.md §6.7; 0 for other floes).
     """
     n = x.shape[0]

@@ -1,9 +1,9 @@
 """Time integration: velocity Verlet for translation, angular momentum + quaternion for rotation.
 
 Translation (Swope et al. 1982): v += a dt/2; x += v dt; forces; v += a dt/2,
-with a = F/(m + m_a) (m_a the added mass).
+with a = F/(m + m_a) [m/s^2] (F [N], m and the added mass m_a [kg], dt [s]).
 Rotation: the world-frame angular momentum L gets the same half kicks; the angular
-velocity is w = I_w^-1 L with I_w^-1 = L/I_d + (1/I_a - 1/I_d)(n.L) n for an
+velocity is w = I_w^-1 L [rad/s] (L [kg m^2/s], I [kg m^2]) with I_w^-1 L = L/I_d + (1/I_a - 1/I_d)(n.L) n for an
 axisymmetric body (I_a about the normal n, I_d about a diameter), so torque-free
 precession is exact in L; the quaternion turns by exp(w dt/2): q <- [cos(|w|dt/2),
 sin(|w|dt/2) w/|w|] (x) q, then is renormalised (Omelyan-style splitting).
@@ -37,7 +37,7 @@ def _normal(q, i, nrm):
 
 @nb.njit(cache=True, inline="always")
 def _omega(L, nrm, i, inv_a, inv_d, w):
-    """w = L/I_d + (1/I_a - 1/I_d)(n.L) n, from the inverse principal moments."""
+    """w = L/I_d + (1/I_a - 1/I_d)(n.L) n [rad/s], from the inverse principal moments [1/(kg m^2)]."""
     nl = L[i, 0] * nrm[i, 0] + L[i, 1] * nrm[i, 1] + L[i, 2] * nrm[i, 2]
     c = (inv_a - inv_d) * nl
     for b in range(3):
@@ -64,7 +64,8 @@ def update_normals(q, nrm):
 @nb.njit(cache=True, parallel=True)
 def kick_drift(x, v, L, w, q, nrm, force, torque, m, madd, madd_z, az, coupled, inv_a, inv_d, disk, mobile, dt, g,
                x_ref, box, periodic):
-    """First half kick and the drift: v, L += dt/2 (F/(m+m_a), T); x += v dt; q turned by w dt.
+    """First half kick and the drift: v, L += dt/2 (F/(m+m_a), T) [m/s, kg m^2/s]; x += v dt [m]; q turned by w dt
+    (dt [s], F [N], T [N m], m [kg]).
 
     Vertically the mass is m + m_a + m_az (madd_z: the local heave added mass of bonded ice, kernels.hydro), or,
     where coupled[i], the vertical acceleration is az[i] (the water under the sheet as one flow,
@@ -143,8 +144,8 @@ def gather(force, torque, fbuf, tbuf, crange, spill_j, spill_f, nspill):
 
 @nb.njit(cache=True, inline="always")
 def _half_kick(v, L, force, torque, m, madd, madd_z, az, coupled, mobile, h, i):
-    """Half a kick of floe i: v += h F/(m + m_a), vertically h F/(m + m_a + m_az) or h az[i] where coupled[i];
-    L += h T (mobile[i] = (translation, rotation) multipliers)."""
+    """Half a kick of floe i: v += h F/(m + m_a) [m/s], vertically h F/(m + m_a + m_az) or h az[i] where coupled[i];
+    L += h T [kg m^2/s] (h the half step [s]; mobile[i] = (translation, rotation) multipliers)."""
     inv = mobile[i, 0] / (m[i] + madd[i])
     inv_z = mobile[i, 0] / (m[i] + madd[i] + madd_z[i])
     spin = h * mobile[i, 1]
