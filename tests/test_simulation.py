@@ -194,3 +194,36 @@ def test_openmp_comes_before_tbb_unless_the_user_chose(env, first):
                           "print(numba.config.THREADING_LAYER_PRIORITY[0])"], env={**clean, **env},
                          capture_output=True, text=True, check=True).stdout.split()
     assert out == [first]
+
+
+def test_unequal_floes_collide_with_the_harmonic_mean_stiffness_and_the_reduced_mass():
+    """Spheres of radii 0.25 and 0.5 m head-on (dry, e = 0.5): K_n = 2 k1 k2/(k1 + k2) with k = E h = 2 E r
+    (3.33e8 N/m; the arithmetic mean would be 3.75e8, the smaller k 2.5e8) and m* = m1 m2/(m1 + m2) set the
+    contact's duration t_c = (w0 t*)/w0, w0 = sqrt(K_n/m*); the restitution is e."""
+    from ilss.kernels import contact
+    from ilss.simulation import contact_duration
+
+    E, e, v0, r1, r2 = 5e8, 0.5, 1.0, 0.25, 0.5
+    sc = make_scenario({"contact": {"restitution": e, "youngs_modulus_Pa": E}, "time": {"steps_per_contact": 200}},
+                       wet=False)
+    floes = FloeSet.from_arrays([0.0, 0.0], [r1, r2], 920.0, [[0.0, 0.0, 0.0], [r1 + r2 + 1e-3, 0.0, 0.0]],
+                                v=[[0.0, 0.0, 0.0], [-v0, 0.0, 0.0]])
+    sim = Simulation(sc, floes, threads=1)
+    m1, m2 = 920.0 * 4 / 3 * np.pi * r1 ** 3, 920.0 * 4 / 3 * np.pi * r2 ** 3
+    assert sim.m == pytest.approx([m1, m2], rel=1e-12)
+    k1, k2 = 2 * E * r1, 2 * E * r2
+    K, mstar, zeta = 2 * k1 * k2 / (k1 + k2), m1 * m2 / (m1 + m2), contact.damping_ratio(e)
+    tc = contact_duration(K, mstar, zeta)
+    # the force ends at t_c; the floes then part at e v0 from the overlap left (as verification's collisions)
+    w0 = np.sqrt(K / mstar)
+    wd = w0 * np.sqrt(1 - zeta ** 2)
+    overlap_time = tc + v0 / wd * np.exp(-zeta * w0 * tc) * np.sin(wd * tc) / (e * v0)
+    steps = 0
+    for _ in range(20000):
+        sim.step()
+        steps += sim.contacts
+        if steps and not sim.contacts:
+            break
+    assert steps * sim.dt == pytest.approx(overlap_time, rel=0.02)
+    rel = sim.v[1, 0] - sim.v[0, 0]
+    assert rel / v0 == pytest.approx(e, rel=0.02)
