@@ -101,6 +101,13 @@ def check_draft() -> list[Check]:
     return out
 
 
+def _mean_period(ts: np.ndarray, ys: np.ndarray) -> float:
+    """Mean time between the upward zero crossings of ys(ts), each interpolated linearly [s]."""
+    up = np.nonzero((ys[:-1] < 0) & (ys[1:] >= 0))[0]
+    tc = ts[up] - ys[up] * (ts[up + 1] - ts[up]) / (ys[up + 1] - ys[up])
+    return float(np.mean(np.diff(tc)))
+
+
 def check_heave_period() -> list[Check]:
     """Small heave oscillation, no drag: T = 2 pi sqrt((m + m_a)/(rho_w g A_wp))."""
     R, r, cm = 4.75, 0.25, 0.2
@@ -113,10 +120,7 @@ def check_heave_period() -> list[Check]:
         sim.step()
         zs.append(sim.x[0, 2] - z_eq)
         ts.append(sim.time)
-    zs, ts = np.array(zs), np.array(ts)
-    up = np.nonzero((zs[:-1] < 0) & (zs[1:] >= 0))[0]
-    tc = ts[up] - zs[up] * (ts[up + 1] - ts[up]) / (zs[up + 1] - zs[up])
-    period = float(np.mean(np.diff(tc)))
+    period = _mean_period(np.array(ts), np.array(zs))
     s = d - r  # water line above the centre plane
     rwl = R + math.sqrt(r * r - s * s)
     m = 920.0 * float(volume(R, r))
@@ -136,6 +140,40 @@ def check_righting() -> list[Check]:
     sim.step(int(30.0 / sim.dt))
     tilt = math.degrees(math.acos(min(1.0, abs(sim.nrm[0, 2]))))
     return [Check("righting", "tilt after 30 s from 10 deg [deg]", 0.0, tilt, 0.5, relative=False, unit="deg")]
+
+
+def check_roll_period() -> list[Check]:
+    """Small roll, no drag moment: T = 2 pi sqrt(I_d / C), C = rho_w g (I_wp + V_sub z_B) [N m/rad].
+
+    The hydrostatics of the dilated disk's exact section, radius R + sqrt(r^2 - z^2) at height z from its centre
+    (which is its centre of mass): V_sub and the centre of buoyancy z_B by quadrature up to the water line
+    s = d - r, the waterplane's I_wp = pi R_wl^4/4. A tilt of 0.3 deg keeps the deck's edge out of the water
+    (freeboard 2 r - d = 5.5 cm over the 2.9 m radius; at 2 deg the edge is awash and the roll 5 % slower).
+    """
+    from scipy.integrate import quad
+
+    R, r = 2.75, 0.25
+    sc = make_scenario(_calm(heave_drag=1.0))
+    d = floating_draft(R, r, 920.0, 1025.0)
+    s = d - r
+
+    def area(z):  # the horizontal section at height z [m^2]
+        return math.pi * (R + math.sqrt(max(r * r - z * z, 0.0))) ** 2
+
+    v_sub = quad(area, -r, s)[0]
+    z_b = quad(lambda z: z * area(z), -r, s)[0] / v_sub
+    i_wp = area(s) ** 2 / (4 * math.pi)
+    a = math.radians(0.3)
+    sim = Simulation(sc, _one_floe(R, r, [0.0, 0.0, r - d], q=[math.cos(a / 2), math.sin(a / 2), 0, 0]))
+    exp = 2 * math.pi * math.sqrt(float(sim.id[0]) / (1025.0 * 9.81 * (i_wp + v_sub * z_b)))
+    ts, tilt = [], []
+    for _ in range(int(3 * exp / sim.dt)):
+        sim.step()
+        ts.append(sim.time)
+        tilt.append(sim.nrm[0, 1])
+    # 1.5 % (measured 0.5 %, 0.2 % with 8/6/40 rings): a third of the righting moment would be 73 % off
+    return [Check("roll period", "T = 2 pi sqrt(I_d/(rho_w g (I_wp + V_sub z_B)))", exp,
+                  _mean_period(np.array(ts), np.array(tilt)), 0.015, unit="s")]
 
 
 # -- collisions ------------------------------------------------------------------
@@ -338,6 +376,7 @@ CHECKS: dict[str, Callable[[], list[Check]]] = {
     "draft": check_draft,
     "heave": check_heave_period,
     "righting": check_righting,
+    "roll": check_roll_period,
     "collisions": check_collisions,
     "oblique": check_oblique_wall,
     "oblique-pair": check_oblique_pair,
