@@ -4,20 +4,33 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import xarray as xr
 
 from ilss.cli import main
+from ilss.floes import volume
+from ilss.scenario import parse_scenario
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-def test_scenario_example_runs_and_pushes_ice_against_the_wall(tmp_path):
+def test_scenario_example_sets_every_floe_moving_as_its_drag_says(tmp_path):
+    """From rest in the current U: u(t) = U - 1/(1/U + k t), k = rho_w (C_d A_form + C_s A_wet)/(2 (m + m_a)), per
+    floe at its floating draft (docs/physics.md §6.2, as verify's drag check); within 1e-3 (measured 4e-5: the
+    floes do not meet in these 2 s)."""
     assert main(["run", str(EXAMPLES / "floe_in_current.toml"), "-o", str(tmp_path), "-q"]) == 0
     ds = xr.open_dataset(tmp_path / "results.nc")
     assert ds.attrs["status"] == "complete"
-    # the current pushes the floes in +x: the mean x velocity grows
-    vx = ds.velocity.sel(xyz=0).mean("floe").values
-    assert vx[-1] > vx[0] + 0.05
+    sc = parse_scenario(ds.attrs["scenario"])
+    h, rho_i, rho_w = sc.hydro, sc.ice.density_kg_m3, sc.water.density_kg_m3
+    U, t = sc.water.current_m_s[0], float(ds.frame_time[-1])
+    R, r = ds.core_radius.values, ds.dilation_radius.values
+    V = volume(R, r)
+    v_sub, a_plan = rho_i / rho_w * V, V / (2 * r)
+    a_form = 2 * (R + r) * v_sub / a_plan
+    k = rho_w * (h.form_drag * a_form + h.skin_drag * a_plan) / (2 * (rho_i * V + h.added_mass * rho_w * v_sub))
+    expected = U - 1 / (1 / U + k * t)
+    assert ds.velocity.values[-1, :, 0] == pytest.approx(expected, rel=1e-3)
 
 
 def test_api_example_runs(tmp_path):
