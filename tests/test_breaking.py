@@ -9,6 +9,8 @@ from ilss.analysis.breaking import breaking_summary, ice_breaking
 D = 0.6  # element diameter [m]
 SHEET = 7  # the sheet's cluster label in CLUSTERS: not 0, so that no label is special
 SCENARIO = 'name = "row"\n[ice]\ndrift_m_s = [0.5, 0.0, 0.0]\n[water]\ncurrent_m_s = [0.3, 0.0, 0.0]\n'
+#: each element carries its hexagonal cell, sqrt(3)/2 D^2, of ice 0.5 m thick at 920 kg/m^3 (the defaults)
+CELL_MASS = 920.0 * 0.5 * np.sqrt(3) / 2 * D ** 2
 
 
 def _row_results(clusters, broken, frame_time=None, sheet=SHEET) -> xr.Dataset:
@@ -29,6 +31,7 @@ def _row_results(clusters, broken, frame_time=None, sheet=SHEET) -> xr.Dataset:
          "time": ("sample", samples), "broken_bonds": ("sample", np.array(broken)[np.floor(samples).astype(int)]),
          "cluster": (("frame", "floe"), clusters),
          "position": (("frame", "floe", "xyz"), pos), "diameter": ("floe", np.full(n, D)),
+         "mass": ("floe", np.full(n, CELL_MASS)),
          "bond_floes": (("bond", "end"), np.zeros((9, 2), np.int32))},
         attrs={"scenario": SCENARIO})
 
@@ -49,7 +52,8 @@ def test_pieces_freed_from_the_sheet_are_counted_once_with_the_shape_they_had_in
     # length along the drift (+x) = spread of the centres + d, measured before the piece moved
     assert b.length_m[order] == pytest.approx([D, 2 * D, 3 * D], rel=1e-12)
     assert b.width_m == pytest.approx([D] * 3, rel=1e-12)
-    assert b.size_m[order] == pytest.approx(np.sqrt(np.array([1, 2, 3]) * np.pi / 4) * D, rel=1e-12)
+    # sqrt(area) with each element's cell (not its disk, pi/4 D^2: 5 % smaller)
+    assert b.size_m[order] == pytest.approx(np.sqrt(np.array([1, 2, 3]) * np.sqrt(3) / 2) * D, rel=1e-12)
     assert b.single_elements == 1 and b.pieces == 3
     assert b.bonds_broken == 6 and b.bond_rate_per_s == pytest.approx(2.0)
     assert b.advance_m == pytest.approx(1.5)  # 0.5 m/s drift for 3 s (not the current), no structure

@@ -115,6 +115,9 @@ def test_resistance_statistics_of_a_synthetic_signal(tmp_path):
     # the stern (x = -60 at t = 0) passes the ice edge x = 0 at t = 60 s
     start, how = steady_start(ds, 0)
     assert start == pytest.approx(60.0) and "in the ice" in how
+    # the edge is the floes' outer edge: floes 4 m across centred at x = 2 m put it at x = 0 too
+    shifted = ds.assign(position=ds["position"] + np.array([2.0, 0.0, 0.0]), diameter=("floe", [4.0, 4.0]))
+    assert steady_start(shifted, 0)[0] == pytest.approx(60.0)
     res = ice_resistance(ds)[0]
     sel = t >= 60.0
     assert res.mean_N == pytest.approx(-fx[sel].mean(), rel=1e-12)

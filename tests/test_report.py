@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from test_loads import small_ship
 
+from ilss.loads import ice_resistance
 from ilss.report import build_report, summary_rows
 from ilss.scenario import scenario_from_dict
 from ilss.simulation import ResultsReporter, Simulation
@@ -97,6 +98,10 @@ def test_report_has_every_section_and_embeds_every_image(ship_results, ship_repo
         assert f"{r['mean'] / 1e3:.4g}" in stats and f"{r['p99'] / 1e3:.4g}" in stats
     resistance = rows[-1]
     assert resistance["max"] > 0  # the bow met the ice within the window
+    # a negative component's extreme (its min) and the resistance's largest load within a step, as ilss run's peak
+    assert all(f"{r['min'] / 1e3:.4g}" in stats for r in rows)
+    peak = ice_resistance(ship_results)[0].peak_N
+    assert peak > resistance["max"] and f"<td>{peak / 1e3:.4g}</td>" in stats
 
 
 def test_start_s_overrides_the_steady_window(ship_results, tmp_path):

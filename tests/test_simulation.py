@@ -174,6 +174,16 @@ def test_floes_whose_cores_intersect_are_pushed_apart_along_the_centre_line():
     assert f[0] == pytest.approx(-f[1], rel=1e-12) and sim.deep_contacts == 1
 
 
+def test_the_contact_force_written_for_a_floe_at_a_wall_pushes_it_off_the_wall():
+    """contact_forces (the frames' contact_force) adds the walls' push on the floe: along the wall's normal."""
+    sc = make_scenario({"domain": {"walls": [{"point": [0, 0, 0], "normal": [1, 0, 0]}]}, "gravity_m_s2": 0.0},
+                       wet=False)
+    sim = Simulation(sc, FloeSet.from_arrays([1.0], [0.25], 920.0, [[1.2, 0.0, 0.0]]), threads=1)  # 5 cm in
+    f = sim.contact_forces()[0]
+    assert f[0] > 0 and f[1:] == pytest.approx([0.0, 0.0], abs=1e-9 * f[0])
+    assert sim.wall_loads()[0] == pytest.approx(-f, rel=1e-12)  # and the floe's push on the wall the opposite
+
+
 def test_sphere_in_box_with_walls_settles_on_floor():
     sc = make_scenario({"domain": {"walls": [{"point": [0, 0, 0], "normal": [0, 0, 1]}]},
                         "gravity_m_s2": 9.81, "contact": {"normal_stiffness_N_m": 1e6}}, wet=False)

@@ -358,7 +358,7 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     html = build_report(results, html_path, start)
     rows = summary_rows(results, start)
     if rows:
-        table = Table(title="Loads over the steady window")
+        table = Table(title="Loads over the steady window (forces in N, moments in N m; interval means)")
         cols = [c for c in rows[0] if c not in ("start_s", "end_s", "samples")]
         for col in cols:
             table.add_column(col)

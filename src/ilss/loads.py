@@ -65,7 +65,9 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
     if moving:
         verts = ds["structure_vertices"].values[ds["vertex_structure"].values == k]
         stern0 = float(np.min(verts @ e))
-        floes0 = ds["position"].values[0] @ e if ds.sizes.get("frame", 0) else np.array([np.inf])
+        # the ice's leading edge: the floes' outer edges in the first frame
+        half = ds["diameter"].values / 2 if "diameter" in ds else 0.0
+        floes0 = ds["position"].isel(frame=0).values @ e - half if ds.sizes.get("frame", 0) else np.array([np.inf])
         edge = float(np.min(floes0))
         inside = np.nonzero(stern0 + origin - origin[0] >= edge)[0]
         if len(inside) and time[inside[0]] <= 0.8 * time[-1]:

@@ -182,21 +182,35 @@ def _histories_section(ds, names, starts) -> str:
     return _section("histories", "Load histories", body)
 
 
-def _statistics_section(rows) -> str:
+def _step_peak(ds, k: int, sc, start: float) -> float:
+    """The largest resistance within a time step over the window from start [N] (the samples'
+    structure_force_peak along the load direction, as loads.ice_resistance); nan for an empty window."""
+    sel = ds["time"].values >= start
+    if not sel.any():
+        return math.nan
+    e, _ = load_direction(ds, k, sc)
+    return float((ds["structure_force_peak"].values[sel, k] @ e).max())
+
+
+def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
     if not rows:
         return _section("statistics", "Load statistics", _NO_STRUCTURES)
     out = []
     for r in rows:
         moment = r["quantity"] in _MOMENTS
         unit = "kN m" if moment else "kN"
+        step = step_peaks.get(r["structure"], math.nan) if r["quantity"] == "resistance" else math.nan
         out.append([_e(r["structure"]), f"{_e(r['quantity'])} [{unit}]",
-                    *(_num(r[c], 1e3) for c in ("mean", "std", "max", "p95", "p99")),
+                    *(_num(r[c], 1e3) for c in ("mean", "std", "min", "max", "p95", "p99")), _num(step, 1e3),
                     _num(r["peaks"]), _num(r["peak_frequency_Hz"]),
                     f"{_num(r['start_s'])} to {_num(r['end_s'])}", _num(r["samples"])])
-    header = ["structure", "quantity", "mean", "std", "max", "p95", "p99", "peaks", "peak frequency [Hz]",
-              "window [s]", "samples"]
-    note = ('<p class="note">over the steady window; resistance = the ice load along minus the heading '
-            '(moving structure) or along the ice drift (fixed structure)</p>')
+    header = ["structure", "quantity", "mean", "std", "min", "max", "p95", "p99", "largest in a time step", "peaks",
+              "peak frequency [Hz]", "window [s]", "samples"]
+    note = ('<p class="note">over the steady window, of the time series samples, each the mean load over its '
+            "interval (output.series_interval_s), so a negative component's extreme is its min; the largest "
+            "resistance within a single time step is higher (its column; the peak of ilss run's table); "
+            "resistance = the ice load along minus the heading (moving structure) or along the ice drift (fixed "
+            "structure)</p>")
     return _section("statistics", "Load statistics", _table(header, out, left=2) + note)
 
 
@@ -396,7 +410,8 @@ def build_report(results, out_html, start_s: float | None = None) -> Path:
         names = _names(ds)
         rows = stats_table(structure_statistics(ds, start_s=start_s)) if names else []
         starts = [_start(ds, k, start_s) for k in range(len(names))]
-        parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows),
+        step_peaks = {name: _step_peak(ds, k, sc, starts[k]) for k, name in enumerate(names)}
+        parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows, step_peaks),
                  _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
                  _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc),
                  _run_section(ds)]

@@ -549,7 +549,7 @@ class Simulation:
             np.add.at(f, self.spill_j[c, :self.nspill[c]], self.spill_f[c, :self.nspill[c], :3])
         f += self.structure_force
         if self.n_walls:
-            f += self.wall_force.sum(axis=1)
+            f -= self.wall_force.sum(axis=1)  # wall_force holds the floes' force on the walls
         if self.bonds is not None:
             np.add.at(f, self.bonds.bi, -self.bonds.out[:, :3])
             np.add.at(f, self.bonds.bj, self.bonds.out[:, :3])

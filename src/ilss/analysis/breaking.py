@@ -44,6 +44,7 @@ class IceBreaking:
     length_m: np.ndarray  # each piece's length along the relative motion
     width_m: np.ndarray  # and across it
     element_m: float  # the mean element diameter d
+    cell_m2: float  # the mean plan area of ice an element carries (its cell: mass / (rho_i h))
 
     @property
     def pieces(self) -> int:
@@ -56,8 +57,9 @@ class IceBreaking:
 
     @property
     def size_m(self) -> np.ndarray:
-        """sqrt(area) of each piece, area = n pi d^2 / 4 [m]."""
-        return np.sqrt(self.elements * np.pi / 4) * self.element_m
+        """sqrt(area) of each piece, area = n times the elements' mean cell (sqrt(3)/2 d^2 on the hexagonal lattice)
+        [m]."""
+        return np.sqrt(self.elements * self.cell_m2)
 
     @property
     def bond_rate_per_s(self) -> float:
@@ -146,7 +148,7 @@ def _ice_breaking(ds: xr.Dataset, k: int, start_s: float | None, end_s: float | 
         body = (ds["structure_position"].values[last, k] - ds["structure_position"].values[first, k]) @ e
     else:
         e, body = np.array([1.0, 0.0, 0.0]), 0.0
-    advance = float(np.asarray(sc.ice.drift_m_s, float)[:2] @ e[:2] * (t1 - t0) - body)
+    advance = float(np.asarray(sc.ice_velocity_h()) @ e[:2] * (t1 - t0) - body)
     across = np.array([-e[1], e[0]])
 
     # the broken-bond count of the last sample at or before each end of the window
@@ -158,6 +160,7 @@ def _ice_breaking(ds: xr.Dataset, k: int, start_s: float | None, end_s: float | 
     cluster = ds["cluster"].values
     position = ds["position"].values
     d = float(ds["diameter"].values.mean())
+    cell = float(ds["mass"].values.mean()) / (sc.ice.density_kg_m3 * sc.ice.thickness_m)
     elements, length, width = [], [], []
     in_sheet = cluster[first] == _largest(cluster[first], np.ones(cluster.shape[1], bool))
     for j in range(first + 1, last + 1):
@@ -170,7 +173,7 @@ def _ice_breaking(ds: xr.Dataset, k: int, start_s: float | None, end_s: float | 
             width.append(np.ptp(side) + d)
         in_sheet = in_sheet_next
     return IceBreaking(t0, t1, bonds, advance, np.array(elements, int), np.array(length, float),
-                       np.array(width, float), d)
+                       np.array(width, float), d, cell)
 
 
 def breaking_summary(b: IceBreaking) -> str:
