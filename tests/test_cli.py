@@ -203,6 +203,8 @@ def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_
     ('[[structures]]\nname = "jacket"\n[structures.shape]\nkind = "multi_leg"\n'
      "leg_positions_m = [\n  [0.0, 0.0],\n  [4.0, 0.0]\n]\ndiameter_m = -1.0\n",  # an item alone on its line
      "line 9: key 'structures.0.shape.diameter_m'"),
+    ("[[ice.level.channels]]\nx_min = 5.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n",
+     "line 1: key 'ice.level.channels.0'"),
 ])
 def test_scenarios_refused_with_the_key_and_line(tmp_path, capsys, toml, expected):
     sc = tmp_path / "s.toml"

@@ -93,16 +93,21 @@ class Diameter(_Section):
         return self
 
 
+def _ordered_xy(box):
+    """box (a model with x_min, x_max, y_min, y_max, each possibly None) if every given pair is ordered."""
+    for a in "xy":
+        lo, hi = getattr(box, f"{a}_min"), getattr(box, f"{a}_max")
+        if lo is not None and hi is not None and hi <= lo:
+            raise ValueError(f"{a}_max must be greater than {a}_min")
+    return box
+
+
 class Region(_Section):
     """Rectangle that the ice field fills (defaults to the domain)."""
 
     @model_validator(mode="after")
     def _ordered(self) -> Region:
-        for a in "xy":
-            lo, hi = getattr(self, f"{a}_min"), getattr(self, f"{a}_max")
-            if lo is not None and hi is not None and hi <= lo:
-                raise ValueError(f"{a}_max must be greater than {a}_min")
-        return self
+        return _ordered_xy(self)
 
     x_min: float | None = Field(None, description="Lower x bound of the ice field [m]; default: domain.")
     x_max: float | None = Field(None, description="Upper x bound [m]; default: domain.")
@@ -148,6 +153,10 @@ class Channel(_Section):
     x_max: float = Field(description="Upper x [m].")
     y_min: float = Field(description="Lower y [m].")
     y_max: float = Field(description="Upper y [m].")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Channel:
+        return _ordered_xy(self)
 
 
 class LevelIce(_Section):
