@@ -93,6 +93,7 @@ def ice_resistance(results) -> list[Resistance]:
         sel = time >= start
         e, along = load_direction(ds, k, sc)
         resist = ds["structure_force"].values[sel, k] @ e
+        # each component's in-step peak is kept on its own: exact along x or y, an upper bound along other e
         peaks = ds["structure_force_peak"].values[sel, k] @ e
         if not sel.any():
             out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, 0, how, along))
