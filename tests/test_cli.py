@@ -145,6 +145,8 @@ def test_no_command_writes_over_its_input_or_an_existing_file_unasked(tmp_path, 
     assert main(["convert", str(params), "-o", str(mine)]) == EXIT_BAD_INPUT
     assert params.read_text() == "Experiment duration 30\n" and mine.read_text() == "# my scenario\n"
     assert "--overwrite" in capsys.readouterr().err
+    assert main(["convert", str(params), "-o", str(params), "--overwrite"]) == EXIT_BAD_INPUT
+    assert "would overwrite the input" in capsys.readouterr().err and params.read_text() == "Experiment duration 30\n"
     assert main(["convert", str(params), "-o", str(mine), "--overwrite"]) == 0 and "[time]" in mine.read_text()
     # a demo replaces another demo's results, not those of the user's scenario (refused before anything runs)
     assert main(["demo", "drift", "-o", str(results.parent), "-q"]) == EXIT_BAD_INPUT
@@ -154,8 +156,13 @@ def test_no_command_writes_over_its_input_or_an_existing_file_unasked(tmp_path, 
     from ilss.simulation import ResultsReporter, Simulation
 
     with Simulation(builtin_scenario("cone"), threads=1) as sim:
-        ResultsReporter(sim, tmp_path / "demo.nc").close("complete")
+        ResultsReporter(sim, tmp_path / "demo.nc").close("complete")  # an older demo's: known by its scenario
     assert _demo_run(tmp_path / "demo.nc") and not _demo_run(results) and not _demo_run(tmp_path / "none.nc")
+    import h5py
+
+    with h5py.File(results, "a") as f:  # a demo's results whose built-in scenario has changed since
+        f.attrs["origin"] = "ilss demo drift"
+    assert _demo_run(results)
 
 
 def test_overwrite_keeps_the_checkpoint_of_a_run_when_the_new_scenario_is_refused(tmp_path, capsys):
@@ -168,9 +175,11 @@ def test_overwrite_keeps_the_checkpoint_of_a_run_when_the_new_scenario_is_refuse
     assert main(["run", str(bad), "-o", str(out), "-q", "--overwrite"]) == EXIT_BAD_INPUT
     assert "dt_s" in capsys.readouterr().err
     assert (out / "checkpoint.npz").read_bytes() == b"earlier checkpoint"
-    # a checkpoint that is not one is refused with its name, not a traceback
-    assert main(["run", str(bad), "-o", str(out), "-q", "--resume"]) == EXIT_BAD_INPUT
-    assert "checkpoint.npz: unreadable checkpoint" in capsys.readouterr().err
+    # a checkpoint that is not one (or is empty) is refused with its name, not a traceback
+    for content in (b"earlier checkpoint", b""):
+        (out / "checkpoint.npz").write_bytes(content)
+        assert main(["run", str(bad), "-o", str(out), "-q", "--resume"]) == EXIT_BAD_INPUT
+        assert "checkpoint.npz: unreadable checkpoint" in capsys.readouterr().err
 
 
 def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_path, capsys):
@@ -199,12 +208,21 @@ def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_
     ('[ice]\nfield = "level"\nthickness_m = 0.3\n[ice.region]\nx_min = 0.0\nx_max = 0.5\n',
      "holds 0 element(s) of ice.level.element_diameter_m"),
     ("[domain]\nx_max = 10.0\ny_max = 10.0\n[ice.diameter]\nmean_m = 4.0\nmax_m = 8.0\n",
-     "ice field: the largest floe drawn from ice.diameter, 5.27426 m does not fit the 10 m x extent"),
+     "ice.region): the largest floe drawn from ice.diameter, 5.27426 m does not fit the 10 m x extent"),
     ('[[structures]]\nname = "jacket"\n[structures.shape]\nkind = "multi_leg"\n'
      "leg_positions_m = [\n  [0.0, 0.0],\n  [4.0, 0.0]\n]\ndiameter_m = -1.0\n",  # an item alone on its line
      "line 9: key 'structures.0.shape.diameter_m'"),
     ("[[ice.level.channels]]\nx_min = 5.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n",
      "line 1: key 'ice.level.channels.0'"),
+    ("[[ice.level.channels]]\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n"  # the second one's own line
+     "[[ice.level.channels]]\nx_min = 5.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n",
+     "line 6: key 'ice.level.channels.1'"),
+    ('name = "[trial #3 \\" [a]"  # a comment [\n[time]\nsegments = 2\n',  # brackets and # in a string
+     "line 3: key 'time.segments'"),
+    ("[ice.diameter]\nmean_m = 50.0\nmin_m = 2.0\nmax_m = 3.0\ndistribution = \"lognormal\"\nspread_m = 10.0\n",
+     "ice field (ice.diameter, ice.concentration, ice.region): lognormal diameters"),
+    ('[ice]\nfield = "level"\nthickness_m = 0.3\n[ice.level]\nelement_diameter_m = 0.6\n[[ice.level.channels]]\n'
+     "x_min = -1000.0\nx_max = 1000.0\ny_min = -1000.0\ny_max = 1000.0\n", "ice.level.channels leave 0 element(s)"),
 ])
 def test_scenarios_refused_with_the_key_and_line(tmp_path, capsys, toml, expected):
     sc = tmp_path / "s.toml"

@@ -91,10 +91,10 @@ def load_checkpoint(path, threads: int | None = None):
         with np.load(Path(path)) as npz:
             data = {k: npz[k] for k in npz.files}
         meta = json.loads(data.pop("meta").tobytes().decode())
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as err:
+        text = meta["scenario"]
+    except (OSError, EOFError, ValueError, KeyError, zipfile.BadZipFile) as err:
         raise ScenarioError(f"{path}: unreadable checkpoint ({type(err).__name__}: {err}); start the run afresh "
                             "(without --resume, with --overwrite)") from err
-    text = meta["scenario"]
     if "sheet_heave_model" not in text:  # from before the coupled water: each element's own heave added mass
         data_toml = tomllib.loads(text)
         data_toml.setdefault("hydro", {})["sheet_heave_model"] = "local"

@@ -26,7 +26,8 @@ def _console():
 
 
 def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool,
-         base_dir: Path | None = None, resume: bool = False, command: str = "", view: bool = False) -> int:
+         base_dir: Path | None = None, resume: bool = False, command: str = "", view: bool = False,
+         demo: bool = False) -> int:
     from .progress import ProgressBar
     from .simulation import CheckpointReporter, ResultsReporter, Simulation, SimulationStopped
 
@@ -42,6 +43,8 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
         sim = Simulation(scenario, threads=threads, base_dir=base_dir)
         ckpt.unlink(missing_ok=True)  # only now: a scenario refused above leaves the old run resumable
         results = ResultsReporter(sim, path)
+        if demo:
+            results.file.set_attrs(origin=command)  # so that another demo may replace it
     if view:
         _start_viewer(path, con)
     out = scenario.output
@@ -83,17 +86,20 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
 
 
 def _demo_run(path: Path) -> bool:
-    """Whether path is a results file of a built-in scenario (a demo replaces another demo's results, not a run of
-    the user's)."""
+    """Whether path is a results file a demo wrote (its origin attribute; before it, a built-in scenario's): a demo
+    replaces another demo's results, not a run of the user's."""
     import h5py
+
+    def text(value) -> str:
+        return value.decode() if isinstance(value, bytes) else str(value)
 
     try:
         with h5py.File(path, "r", locking=False) as f:
-            stored = f.attrs.get("scenario")
-        stored = stored.decode() if isinstance(stored, bytes) else stored
+            origin, stored = text(f.attrs.get("origin", "")), text(f.attrs.get("scenario", ""))
     except OSError:
         return False
-    return any(stored == builtin_scenario(name).to_toml() for name in builtin_scenarios())
+    return origin.startswith("ilss demo") or any(stored == builtin_scenario(name).to_toml()
+                                                  for name in builtin_scenarios())
 
 
 def _refuse_overwriting_input(output, *inputs) -> None:
@@ -260,7 +266,7 @@ def main(argv: list[str] | None = None) -> int:
                 return 0
             return _run(builtin_scenario(args.name), Path(args.output), args.threads, args.quiet,
                         args.overwrite or _demo_run(Path(args.output) / "results.nc"),
-                        resume=args.resume, command=f"ilss demo {args.name}", view=args.view)
+                        resume=args.resume, command=f"ilss demo {args.name}", view=args.view, demo=True)
         if args.command == "check":
             return _check(args.scenario)
         if args.command == "formulas":

@@ -156,6 +156,12 @@ class FloeSet:
         return 2 * (self.R + self.r)
 
 
+#: the names in ilss.packing's messages and the scenario keys they stand for
+_FIELD_KEYS = (("fill_min_diameter_m", "ice.diameter.fill_min_m"), ("fill_max_diameter_m", "ice.diameter.max_m"),
+               ("dmin_m", "ice.diameter.min_m"), ("dmax_m", "ice.diameter.max_m"),
+               ("largest diameter", "the largest floe drawn from ice.diameter,"))
+
+
 def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
     """The scenario's ice: floes placed without overlap at its concentration, a level sheet or bonded floes
     (ilss.icesheet); returns (floes, concentration achieved)."""
@@ -173,17 +179,18 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
     y1 = dom.y_max if reg.y_max is None else reg.y_max
     rng = np.random.default_rng(scenario.seed)
     d = ice.diameter
-    diam = sample_diameters(rng, d.distribution, d.mean_m, d.spread_m, d.min_m, d.max_m,
-                            ice.concentration * (x1 - x0) * (y1 - y0))
     full = (x0, x1, y0, y1) == (dom.x_min, dom.x_max, dom.y_min, dom.y_max)
     fill = d.fill_min_m if d.fill_min_m is not None else max(ice.thickness_m, 0.5 * d.min_m)
     try:
+        diam = sample_diameters(rng, d.distribution, d.mean_m, d.spread_m, d.min_m, d.max_m,
+                                ice.concentration * (x1 - x0) * (y1 - y0))
         packed = place_disks(rng, diam, x0, x1, y0, y1, periodic_x=dom.periodic_x and full,
                              periodic_y=dom.periodic_y and full, fill_min_diameter_m=fill, fill_max_diameter_m=d.max_m)
-    except ValueError as err:  # the packing's own names, said in the scenario's keys
-        text = str(err).replace("fill_max_diameter_m", "ice.diameter.max_m").replace(
-            "largest diameter", "the largest floe drawn from ice.diameter,")
-        raise ScenarioError(f"ice field: {text}") from err
+    except ValueError as err:  # the sampling's and packing's own names, said in the scenario's keys
+        text = str(err)
+        for own, key in _FIELD_KEYS:
+            text = text.replace(own, key)
+        raise ScenarioError(f"ice field (ice.diameter, ice.concentration, ice.region): {text}") from err
     order = spatial_order(packed.centres, packed.diameters, x0, y0)
     centres, diameters = packed.centres[order], packed.diameters[order]
     r = ice.thickness_m / 2

@@ -189,6 +189,9 @@ def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
         keep &= ~((centres[:, 0] > ch.x_min) & (centres[:, 0] < ch.x_max) & (centres[:, 1] > ch.y_min)
                   & (centres[:, 1] < ch.y_max))
     centres, diameters, cells = centres[keep], diameters[keep], cells[keep]
+    if len(centres) < 2:
+        raise ScenarioError(f"ice.level.channels leave {len(centres)} element(s) of the sheet in ice.region: "
+                            "a sheet needs at least two")
     pairs, rho = neighbour_bonds(centres, diameters, lev.lattice)
     for crack in lev.cracks:
         cut = _segments_cross(centres[pairs[:, 0]], centres[pairs[:, 1]], np.array(crack.start_m, float),

@@ -225,6 +225,10 @@ class ResultsFile:
         self._f = h5netcdf.File(self.path, "a", **_WRITE)
         self._synced = wallclock.monotonic()
 
+    def set_attrs(self, **attrs) -> None:
+        """Add global attributes to the file (e.g. origin = "ilss demo NAME")."""
+        self._f.attrs.update(attrs)
+
     def write_frame(self, sim) -> None:
         """Append the current 3D state as one frame."""
         f = self._f

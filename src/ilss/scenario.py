@@ -594,27 +594,23 @@ class Scenario(_Section):
         return tomli_w.dumps(self.model_dump(exclude_none=True))
 
 
-def _bracket_balance(line: str) -> int:
-    """Opening minus closing brackets of a TOML line, outside its strings."""
-    bare = re.sub(r'"[^"]*"|\'[^\']*\'', "", line)
-    return bare.count("[") - bare.count("]")
+def _code_part(raw: str) -> tuple[str, int]:
+    """A TOML line without its comment, and its opening minus closing brackets outside strings."""
+    masked = re.sub(r'"(?:\\.|[^"\\])*"|\'[^\']*\'', lambda m: m.group(0)[0] + "x" * (len(m.group(0)) - 2)
+                    + m.group(0)[-1], raw)  # strings blanked, so a '#' or bracket in one counts for nothing
+    cut = masked.find("#")
+    cut = len(raw) if cut < 0 else cut
+    return raw[:cut].strip(), masked[:cut].count("[") - masked[:cut].count("]")
 
 
-def _key_line(text: str, loc: tuple) -> int | None:
-    """1-based line of the TOML key at ``loc`` (e.g. ('structures', 1, 'shape', 'kind')), if found.
-
-    Arrays of tables ([[structures]]) are counted, so an index in ``loc`` picks the right table.
-    """
-    last = max((k for k, p in enumerate(loc) if isinstance(p, str)), default=-1)
-    target = list(loc[:last + 1])
-    if not target:
-        return None
+def _line_of(text: str, target: list) -> int | None:
+    """1-based line of the table header or key at the path ``target`` (list items by number), if found."""
     counts: dict[tuple, int] = {}
     current: list = []
     depth = 0  # open brackets of a value that goes on over lines (an item alone on a line is no table header)
     for number, raw in enumerate(text.splitlines(), start=1):
-        line = raw.split("#", 1)[0].strip()
-        inside, depth = depth > 0, depth + _bracket_balance(line)
+        line, balance = _code_part(raw)
+        inside, depth = depth > 0, max(0, depth + balance)
         if inside:
             continue
         header = re.fullmatch(r"(\[\[?)\s*([^\]]+?)\s*\]\]?", line)
@@ -634,6 +630,26 @@ def _key_line(text: str, loc: tuple) -> int | None:
         m = re.match(r"([A-Za-z0-9_.\"-]+)\s*=", line)
         if m and (current + [p.strip('"') for p in m.group(1).split(".")])[:len(target)] == target:
             return number
+    return None
+
+
+def _key_line(text: str, loc: tuple) -> int | None:
+    """1-based line of the TOML key at ``loc`` (e.g. ('structures', 1, 'shape', 'kind')), if found.
+
+    Arrays of tables ([[structures]]) are counted, so an index in ``loc`` picks the right table, also where the
+    error is the table item's own (loc ending in its index).
+    """
+    last = max((k for k, p in enumerate(loc) if isinstance(p, str)), default=-1)
+    target = list(loc[:last + 1])
+    if not target:
+        return None
+    if last + 1 < len(loc) and isinstance(loc[last + 1], int):
+        found = _line_of(text, target + [loc[last + 1]])
+        if found is not None:
+            return found
+    found = _line_of(text, target)
+    if found is not None:
+        return found
     # a key inside an inline table: report the line of the table
     return _key_line(text, tuple(target[:-1])) if len(target) > 1 else None
 
