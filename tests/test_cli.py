@@ -223,6 +223,10 @@ def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_
      "ice field (ice.diameter, ice.concentration, ice.region): lognormal diameters"),
     ('[ice]\nfield = "level"\nthickness_m = 0.3\n[ice.level]\nelement_diameter_m = 0.6\n[[ice.level.channels]]\n'
      "x_min = -1000.0\nx_max = 1000.0\ny_min = -1000.0\ny_max = 1000.0\n", "ice.level.channels leave 0 element(s)"),
+    ('[[structures]]\nname = "s"\nshape = { path = "x.stl" }\n',
+     "line 3: key 'structures.0.shape': needs kind = one of 'icebreaker', 'cone', 'pile'"),
+    ('[[structures]]\nname = "s"\nshape = { kind = "file", path = "none.stl" }\n',
+     "structures[0] ('s', none.stl): "),
 ])
 def test_scenarios_refused_with_the_key_and_line(tmp_path, capsys, toml, expected):
     sc = tmp_path / "s.toml"

@@ -526,7 +526,7 @@ def check_mesh(mesh: TriMesh, source, waterline_z=None) -> tuple[TriMesh, list[s
                 raise MeshError(
                     f"{source}: open below the waterline: {int(np.count_nonzero(below))} boundary edges, lowest at "
                     f"z = {z.min():.3f} m; close the hull or raise it (openings are allowed only above "
-                    f"z = {float(waterline_z):g} m)"
+                    f"z = {float(waterline_z) + 0.0:g} m)"
                 )
     return TriMesh(v, t, mesh.name), warnings
 

@@ -701,6 +701,10 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
         first = errs[0]
         if first["type"] == "extra_forbidden":
             msg = f"unknown key; allowed keys here: {', '.join(_allowed_keys(tuple(first['loc'][:-1])))}"
+        elif first["type"] == "union_tag_not_found":
+            kinds = [m.model_fields["kind"].default for m in _models_at(tuple(first["loc"]))
+                     if "kind" in m.model_fields]
+            msg = f"needs kind = one of {', '.join(repr(k) for k in kinds)}"
         else:
             msg = " or ".join(dict.fromkeys(e["msg"].removeprefix("Value error, ") for e in errs))
         value = first.get("input")
@@ -709,7 +713,8 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
     return "\n".join(lines)
 
 
-def _allowed_keys(loc: tuple) -> list[str]:
+def _models_at(loc: tuple) -> list[type[BaseModel]]:
+    """The models a table at the error location ``loc`` can be (several for a union, e.g. the shapes)."""
     models: list[type[BaseModel]] = [Scenario]
     for part in loc:
         if not isinstance(part, str):
@@ -722,7 +727,11 @@ def _allowed_keys(loc: tuple) -> list[str]:
         if not inner:
             break
         models = inner
-    return sorted({k for m in models for k in m.model_fields})
+    return models
+
+
+def _allowed_keys(loc: tuple) -> list[str]:
+    return sorted({k for m in _models_at(loc) for k in m.model_fields})
 
 
 def scenario_from_dict(data: dict, source: str = "<scenario>", text: str | None = None) -> Scenario:

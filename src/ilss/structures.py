@@ -90,14 +90,15 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
     """Bodies of the scenario's structures, meshes checked (repaired with a MeshWarning, or refused)."""
     bodies = []
     for k, st in enumerate(scenario.structures):
-        where = f"structures[{k}] ('{st.name}')"
+        where = f"structures[{k}] ('{st.name}'" + (f", {st.shape.path}" if st.shape.kind == "file" else "") + ")"
         try:
             mesh = shape_mesh(st, base)
             # a ship hull must be closed below the waterline; other shapes are closed by construction
             waterline = -st.position_m[2] if st.shape.kind in ("icebreaker", "file") else None
             fixed, notes = check_mesh(mesh, where, waterline_z=waterline)
         except MeshError as err:
-            raise ScenarioError(str(err)) from None
+            text = str(err)
+            raise ScenarioError(text if where in text else f"{where}: {text}") from None
         if notes and not st.repair:
             raise ScenarioError(f"{where}: the mesh has defects ({'; '.join(notes)}); set repair = true to repair "
                                 "them or fix the mesh")
