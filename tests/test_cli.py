@@ -120,7 +120,7 @@ def test_sweep_command_refuses_a_bad_sweep_file(tmp_path, capsys):
     bad.write_text('base = "builtin:default"\n[parameters]\nconcentraton = [0.5]\n')
     assert main(["sweep", str(bad), "-o", str(tmp_path / "out")]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
-    assert "sweep.toml" in err and "concentraton" in err
+    assert "sweep.toml" in err and "concentraton" in err and "the short names speed_m_s, concentration" in err
 
 
 def _tiny_run(tmp_path, name="out"):

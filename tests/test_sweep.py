@@ -269,7 +269,7 @@ def test_a_failed_case_is_reported_the_others_complete_and_a_rerun_retries_it(tm
 @pytest.mark.parametrize("parameters, words", [
     ({"concentration": [0.5, 1.5]}, ["parameters.concentration", "1.5", "ice.concentration", "line {line}"]),
     ({"ice.concentratio": [0.5]}, ["parameters.ice.concentratio", "unknown key", "concentration"]),
-    ({"speed": [1.0]}, ["parameters.speed", "unknown key"]),
+    ({"speed": [1.0]}, ["parameters.speed", "unknown parameter 'speed'; allowed: the short names speed_m_s"]),
     ({"thickness_m": 0.3}, ["parameters.thickness_m", "non-empty list"]),
     ({"seed": []}, ["parameters.seed", "non-empty list"]),
     ({"seed": [1, 1]}, ["parameters.seed", "repeated"]),

@@ -127,6 +127,9 @@ def _line(text: str, name: str) -> int | None:
 
 def _check_value(base: dict, name: str, path: tuple, value, where: str) -> None:
     """Refuse a value that is wrong on its own (unknown key, type, range); interactions fail at run time."""
+    if "." not in name and name not in ALIASES and name not in Scenario.model_fields:
+        raise ScenarioError(f"{where}: unknown parameter '{name}'; allowed: the short names {', '.join(ALIASES)}, or "
+                            "a dotted scenario key (e.g. 'contact.friction_ice_structure', 'structures.0.heading_deg')")
     if name == "speed_m_s":
         structures = base.get("structures") or []
         if not structures:
