@@ -355,8 +355,12 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     if start is not None:
         import h5py
 
+        from .results import written_count
+
         with h5py.File(results, "r", locking=False) as f:
-            end = float(f["time"][-1]) if f["time"].shape[0] else 0.0
+            t = f["time"][:]
+        n = written_count(t)
+        end = float(t[n - 1]) if n else 0.0
         if not 0.0 <= start < end:
             raise ScenarioError(f"--start {start:g}: allowed 0 <= start < {end:g} s, the end of the run in {results}")
     html_path = Path(output) if output else results.with_name("report.html")

@@ -101,6 +101,19 @@ _STRUCTURE_SERIES = {
 }
 
 
+#: times at or above this are taken as HDF5 fill values, not data [s]
+FILL_TIME_S = 1e30
+
+
+def written_count(t) -> int:
+    """How many leading entries of a time column are written (finite, increasing, not a fill value); a file being
+    written may hold an entry not yet filled at its end."""
+    t = np.asarray(t, dtype=float)
+    bad = ~np.isfinite(t) | (np.abs(t) >= FILL_TIME_S)
+    bad[1:] |= t[1:] <= t[:-1]
+    return int(np.argmax(bad)) if bad.any() else len(t)
+
+
 def check_results_file(path, frames: bool = True) -> Path:
     """``path`` if it is a results file written by ``ilss run`` (HDF5 with the run's scenario attribute, samples and,
     if ``frames``, frames); otherwise an error naming it: missing, truncated, not HDF5, or another program's NetCDF

@@ -13,19 +13,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from ..results import check_results_file, written_count
 from .data import Animation, Frame, StructureMesh, wall_plates
-from ..results import check_results_file
-
-#: times at or above this are taken as HDF5 fill values, not data [s]
-_FILL = 1e30
-
-
-def _complete(t: np.ndarray) -> int:
-    """How many leading entries of a time column are written (finite, increasing, not a fill value)."""
-    t = np.asarray(t, dtype=float)
-    bad = ~np.isfinite(t) | (np.abs(t) >= _FILL)
-    bad[1:] |= t[1:] <= t[:-1]
-    return int(np.argmax(bad)) if bad.any() else len(t)
 
 
 def _text(value) -> str:
@@ -106,8 +95,8 @@ def open_results(path) -> Animation:
 
     path = check_results_file(path)
     with h5py.File(path, "r", locking=False) as f:
-        nf = _complete(f["frame_time"][:])
-        ns = _complete(f["time"][:]) if "time" in f else 0
+        nf = written_count(f["frame_time"][:])
+        ns = written_count(f["time"][:]) if "time" in f else 0
         R = f["core_radius"][:]
         h = f["thickness"][:]
         D = f["diameter"][:]
