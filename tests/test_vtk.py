@@ -231,3 +231,19 @@ def test_frames_selects_frames(pile_run, tmp_path):
     assert read(tmp_path / "floes_00003.vtp").GetNumberOfPoints() == n * 8 * (RIM_SEGMENTS + 1)
     with pytest.raises(IndexError):
         export_vtk(pile_run, tmp_path, frames=[4])
+
+
+def test_a_file_still_being_written_exports_only_its_written_frames(pile_run, tmp_path):
+    """A frame whose time is not written yet (a run in progress, or cut off) is left out, not exported at 0."""
+    import shutil
+
+    import h5netcdf
+
+    growing = tmp_path / "growing.nc"
+    shutil.copyfile(pile_run, growing)
+    with h5netcdf.File(growing, "a") as f:
+        written = f.dimensions["frame"].size
+        f.resize_dimension("frame", written + 1)  # the next frame begun: its time still the fill value
+    pvd = export_vtk(growing, tmp_path / "pv", sides=8)
+    steps = [float(s.get("timestep")) for s in ET.parse(pvd).getroot().find("Collection").findall("DataSet")]
+    assert len(steps) == 3 * written and steps == sorted(steps)

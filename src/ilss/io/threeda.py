@@ -353,6 +353,7 @@ def animation_from_results(results_path, wave_points: int = 64) -> Animation:
     import h5netcdf
 
     from ..floes import airy_wave
+    from ..results import written_count
     from ..scenario import parse_scenario
 
     if int(wave_points) != wave_points or wave_points < 0:
@@ -363,11 +364,7 @@ def animation_from_results(results_path, wave_points: int = 64) -> Animation:
         dt = float(f.attrs["time_step_s"])
         t = np.asarray(f["frame_time"][:], dtype=float)
         # a frame is complete once its time is written (last); drop an unfinished one at the end
-        nf = len(t)
-        for k in range(len(t)):
-            if not np.isfinite(t[k]) or (k > 0 and t[k] <= t[k - 1]):
-                nf = k
-                break
+        nf = written_count(t)
         t = t[:nf]
         pos = np.asarray(f["position"][:nf], dtype=float)
         quat = np.asarray(f["quaternion"][:nf], dtype=float)

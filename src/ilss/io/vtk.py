@@ -44,6 +44,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..results import written_count
+
 #: polar segments of the rounded rim, from the top cap edge (+90 deg) to the bottom one (-90 deg); even,
 #: so the widest ring (phi = 0, radius R + r) is a ring
 RIM_SEGMENTS = 4
@@ -231,8 +233,9 @@ def _write_structures(path: Path, ds, k: int, t: float, origin0, static) -> None
     verts, vstruct, tri, pstruct, area, normal = static
     world = verts + (ds["structure_position"][k].values - origin0)[vstruct]
     ntri = len(tri)
-    if ds.sizes.get("sample", 0):
-        j = int(np.argmin(np.abs(ds["time"].values - t)))
+    ns = written_count(ds["time"].values) if ds.sizes.get("sample", 0) else 0
+    if ns:
+        j = int(np.argmin(np.abs(ds["time"].values[:ns] - t)))
         force = ds["panel_normal_force"][j].values
     else:
         force = np.full(ntri, np.nan)
@@ -261,9 +264,9 @@ def export_vtk(results_path, out_dir, sides: int = 16, frames=None) -> Path:
     ds = _open(results_path)
     try:
         times = ds["frame_time"].values.astype(float)
-        nf = len(times)
+        nf = written_count(times)  # a file being written (or cut off) may end in an unfilled frame
         if frames is None:
-            sel = [k for k in range(nf) if np.isfinite(times[k]) and abs(times[k]) < 1e30]
+            sel = list(range(nf))
         else:
             sel = sorted({range(nf)[int(k)] for k in frames})
         R = ds["core_radius"].values.astype(float)
