@@ -256,7 +256,7 @@ def test_video_export_opens_with_imageio_with_the_frame_count_and_size(tmp_path,
 def test_video_export_rejects_an_odd_size(tmp_path):
     with pytest.raises(ValueError, match="even"):
         export_video(field(), tmp_path / "odd.mp4", size=(161, 96))
-    with pytest.raises(ValueError, match="frame range 50..None: the animation has"):  # ilss render: exit 2
+    with pytest.raises(ValueError, match="frame range 50..the last: the animation has"):  # ilss render: exit 2
         export_video(field(), tmp_path / "far.mp4", size=(160, 96), first=50)
 
 

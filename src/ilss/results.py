@@ -206,6 +206,8 @@ class ResultsFile:
                 chunks = (16,) + chunks[1:]
                 extra = {"compression": "gzip", "compression_opts": 4, "shuffle": True}
             series = "frame" in dims or "sample" in dims
+            if name in ("time", "frame_time"):  # an entry not yet written reads as NaN (not 0, a real time)
+                extra["fillvalue"] = np.nan
             var = f.create_variable(name, dims, "i4" if name in _INTEGER else "f8",
                                     chunks=chunks if series else None, **extra)
             var.attrs["units"] = units

@@ -119,8 +119,8 @@ def export_video(animation: Animation, path, size=(1280, 720), fps: float = 10, 
         lo = range(n)[first]
         hi = range(n)[n - 1 if last is None else last]
     except IndexError:
-        raise ValueError(f"frame range {first}..{last}: the animation has {n} frames (0..{n - 1}, or -{n}..-1 "
-                         "from the end)") from None
+        raise ValueError(f"frame range {first}..{'the last' if last is None else last}: the animation has {n} "
+                         f"frames (0..{n - 1}, or -{n}..-1 from the end)") from None
     if hi < lo:
         raise ValueError(f"frame range {first}..{last}: the last frame comes before the first")
     pix_fmt, options = _CODEC_OPTIONS[codec]
