@@ -79,8 +79,9 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
     return float(0.5 * time[-1]), "2nd half (no contact)"
 
 
-def ice_resistance(results) -> list[Resistance]:
-    """Ice resistance statistics of every structure in a results file (or an open Dataset)."""
+def ice_resistance(results, start_s: float | None = None) -> list[Resistance]:
+    """Ice resistance statistics of every structure in a results file (or an open Dataset), over the steady window
+    (from start_s for every structure where it is given)."""
     ds = open_results(results)
     if "structure" not in ds.sizes:
         return []
@@ -89,7 +90,7 @@ def ice_resistance(results) -> list[Resistance]:
     sc = parse_scenario(ds.attrs["scenario"], "results scenario")
     out = []
     for k, name in enumerate(names):
-        start, how = steady_start(ds, k)
+        start, how = steady_start(ds, k) if start_s is None else (float(start_s), "given")
         sel = time >= start
         e, along = load_direction(ds, k, sc)
         resist = ds["structure_force"].values[sel, k] @ e

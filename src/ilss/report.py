@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .loads import load_direction, panel_pressure, steady_start
+from .loads import ice_resistance, load_direction, panel_pressure, steady_start
 from .scenario import parse_scenario
 
 _CSS = """
@@ -180,16 +180,6 @@ def _histories_section(ds, names, starts) -> str:
     body += ('<p class="note">grey: the steady window of the statistics (from '
              + ", ".join(f"{_e(n)}: {_num(s)} s" for n, s in zip(names, starts)) + ")</p>")
     return _section("histories", "Load histories", body)
-
-
-def _step_peak(ds, k: int, sc, start: float) -> float:
-    """The largest resistance within a time step over the window from start [N] (the samples'
-    structure_force_peak along the load direction, as loads.ice_resistance); nan for an empty window."""
-    sel = ds["time"].values >= start
-    if not sel.any():
-        return math.nan
-    e, _ = load_direction(ds, k, sc)
-    return float((ds["structure_force_peak"].values[sel, k] @ e).max())
 
 
 def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
@@ -410,7 +400,7 @@ def build_report(results, out_html, start_s: float | None = None) -> Path:
         names = _names(ds)
         rows = stats_table(structure_statistics(ds, start_s=start_s)) if names else []
         starts = [_start(ds, k, start_s) for k in range(len(names))]
-        step_peaks = {name: _step_peak(ds, k, sc, starts[k]) for k, name in enumerate(names)}
+        step_peaks = {r.structure: r.peak_N for r in ice_resistance(ds, start_s)} if names else {}
         parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows, step_peaks),
                  _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
                  _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc),
