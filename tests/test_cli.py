@@ -228,10 +228,10 @@ def test_files_that_are_not_results_and_arguments_out_of_range_get_messages(tmp_
      "leg_positions_m = [\n  [0.0, 0.0],\n  [4.0, 0.0]\n]\ndiameter_m = -1.0\n",  # an item alone on its line
      "line 9: key 'structures.0.shape.diameter_m'"),
     ("[[ice.level.channels]]\nx_min = 5.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n",
-     "line 1: key 'ice.level.channels.0'"),
+     "line 3: key 'ice.level.channels.0.x_max'"),
     ("[[ice.level.channels]]\nx_min = 0.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n"  # the second one's own line
      "[[ice.level.channels]]\nx_min = 5.0\nx_max = 1.0\ny_min = 0.0\ny_max = 1.0\n",
-     "line 6: key 'ice.level.channels.1'"),
+     "line 8: key 'ice.level.channels.1.x_max'"),
     ('name = "[trial #3 \\" [a]"  # a comment [\n[time]\nsegments = 2\n',  # brackets and # in a string
      "line 3: key 'time.segments'"),
     ("[ice.diameter]\nmean_m = 50.0\nmin_m = 2.0\nmax_m = 3.0\ndistribution = \"lognormal\"\nspread_m = 10.0\n",

@@ -243,6 +243,14 @@ def test_image_export_has_the_requested_size(tmp_path, fmt):
         assert iio.imread(p).shape[:2] == (120, 200)
 
 
+def test_image_export_refuses_a_time_outside_the_frames(tmp_path):
+    """Frames at 0, 0.5 and 1 s: up to half an interval beyond the last is its frame, further is refused."""
+    assert [p.name for p in export_images(field(), tmp_path / "a", times=[1.2], size=(64, 48))] == ["frame_00002.png"]
+    with pytest.raises(ValueError, match=r"time 1.3 is outside the frames' times, 0 to 1 \(3 frames\)"):
+        export_images(field(), tmp_path / "b", times=[0.5, 1.3], size=(64, 48))
+    assert not (tmp_path / "b").exists()
+
+
 @pytest.mark.parametrize("name,codec,tag", [("a.mp4", None, None), ("b.avi", None, b"XVID"),
                                             ("c.avi", "mjpeg", b"MJPG")])
 def test_video_export_opens_with_imageio_with_the_frame_count_and_size(tmp_path, name, codec, tag):

@@ -48,11 +48,18 @@ def test_bad_toml_syntax():
         parse_scenario("[ice\n", "broken.toml")
 
 
-def test_cross_field_rule():
-    with pytest.raises(ScenarioError, match="thickness_m"):
-        parse_scenario("[ice]\nthickness_m = 3.0\n[ice.diameter]\nmin_m = 2.0\n")
-    with pytest.raises(ScenarioError, match="steady_start_s = 30 s leaves no steady window.*duration_s = 20"):
+def test_cross_field_rule_names_the_key_and_its_line():
+    with pytest.raises(ScenarioError, match="s.toml, line 4: key 'ice.diameter.min_m': .*thickness_m"):
+        parse_scenario("[ice]\nthickness_m = 3.0\n[ice.diameter]\nmin_m = 2.0\n", "s.toml")
+    with pytest.raises(ScenarioError, match="line 5: key 'ice.level.element_diameter_m': .*at least thickness_m"):
+        parse_scenario('[ice]\nfield = "level"\nthickness_m = 1.0\n[ice.level]\nelement_diameter_m = 0.5\n')
+    with pytest.raises(ScenarioError, match="line 4: key 'loads.steady_start_s': .*steady_start_s = 30 s leaves no "
+                                            "steady window.*duration_s = 20"):
         parse_scenario("[time]\nduration_s = 20.0\n[loads]\nsteady_start_s = 30.0\n")
+    # a message that does not begin with a key stays at its table
+    with pytest.raises(ScenarioError, match="line 1: key 'ice.material': give salinity_ppt and temperature_C "
+                                            "together"):
+        parse_scenario("[ice.material]\nsalinity_ppt = 5.0\n")
 
 
 def test_unknown_builtin():

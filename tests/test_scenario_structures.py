@@ -1,5 +1,7 @@
 """Structures from scenarios: every shape kind, mesh files relative to the scenario, clear errors."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -54,6 +56,20 @@ def test_hull_open_below_the_waterline_is_refused_and_repairs_can_be_refused(tmp
     data["structures"][0]["repair"] = False
     with pytest.raises(ScenarioError, match="repair"):
         build_bodies(scenario_from_dict(data), tmp_path)
+
+
+def test_a_mesh_in_millimetres_is_warned_of_and_the_empty_field_says_why(tmp_path):
+    write_ilss_hull(box((-10000, -3000, -2000), (10000, 3000, 1000)), tmp_path / "mm.txt")
+    data = {"domain": {"x_min": -40.0, "x_max": 40.0, "y_min": -20.0, "y_max": 20.0},
+            "structures": [{"name": "barge", "shape": {"kind": "file", "path": "mm.txt"}}]}
+    with pytest.warns(MeshWarning, match="spans 20000 m; if its coordinates are millimetres set shape.scale = 0.001"):
+        with pytest.raises(ScenarioError, match="the structures overlap or enclose all [0-9]+ floes"):
+            Simulation(scenario_from_dict(data), base_dir=tmp_path)
+    data["structures"][0]["shape"]["scale"] = 0.001
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        (body,) = build_bodies(scenario_from_dict(data), tmp_path)
+    assert np.ptp(body.mesh.vertices[:, 0]) == pytest.approx(20.0)
 
 
 def test_floes_overlapping_or_inside_a_structure_are_left_out():

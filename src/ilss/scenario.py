@@ -737,11 +737,6 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
     lines = []
     for loc, errs in grouped.items():
         key = ".".join(str(p) for p in loc) or "(top level)"
-        where = source
-        if text is not None:
-            line = _key_line(text, loc)
-            if line is not None:
-                where = f"{source}, line {line}"
         first = errs[0]
         if first["type"] == "extra_forbidden":
             msg = f"unknown key; allowed keys here: {', '.join(_allowed_keys(tuple(first['loc'][:-1])))}"
@@ -753,8 +748,29 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
             msg = " or ".join(dict.fromkeys(e["msg"].removeprefix("Value error, ") for e in errs))
         value = first.get("input")
         shown = "" if first["type"] == "missing" or isinstance(value, dict) else f" = {value!r}"
+        named = _named_key(loc, msg) if first["type"] == "value_error" else loc
+        if named != loc:  # a check across keys whose message begins with the key it faults
+            loc, key, shown = named, ".".join(str(p) for p in named), ""
+        where = source
+        if text is not None:
+            line = _key_line(text, loc)
+            if line is not None:
+                where = f"{source}, line {line}"
         lines.append(f"{where}: key '{key}'{shown}: {msg}")
     return "\n".join(lines)
+
+
+def _named_key(loc: tuple, msg: str) -> tuple:
+    """``loc`` extended by the dotted key that a cross-key check's message begins with (e.g. a section's
+    'level.element_diameter_m must be ...'), where that key is a field there; else ``loc`` itself."""
+    m = re.match(r"([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*)\b", msg)
+    if m is None:
+        return loc
+    path = tuple(m.group(1).split("."))
+    for k, part in enumerate(path):
+        if part not in _allowed_keys(loc + path[:k]):
+            return loc
+    return loc + path
 
 
 def _models_at(loc: tuple) -> list[type[BaseModel]]:

@@ -96,6 +96,9 @@ class Simulation:
             raise ScenarioError(f"threads = {threads}: allowed 1 to {cores} (the cores Numba may use)")
         self.threads = threads
         numba.set_num_threads(threads)
+        if floes.n == 0 and self.removed:
+            raise ScenarioError(f"the ice field is empty: the structures overlap or enclose all {self.removed} floes "
+                                "(is a mesh's scale right?); move them or enlarge ice.region")
         if floes.n == 0:
             raise ScenarioError("the ice field is empty: raise ice.concentration or enlarge the region")
         self.floes = floes

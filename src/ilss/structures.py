@@ -25,7 +25,11 @@ from .scenario import Motion, Scenario, ScenarioError, Structure
 
 
 class MeshWarning(UserWarning):
-    """A mesh was repaired; the message says what was changed."""
+    """A mesh was repaired, or is implausibly large; the message says what was changed or what to check."""
+
+
+#: a mesh file larger than this along any axis is warned of (the largest ships are about 460 m long) [m]
+MAX_PLAUSIBLE_SPAN_M = 2000.0
 
 
 class MotionWarning(UserWarning):
@@ -130,6 +134,10 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
                                 "them or fix the mesh")
         for note in notes:
             warnings.warn(f"{where}: {note}", MeshWarning, stacklevel=2)
+        span = float(np.ptp(fixed.vertices, axis=0).max())
+        if st.shape.kind == "file" and span > MAX_PLAUSIBLE_SPAN_M:
+            warnings.warn(f"{where}: the mesh spans {span:g} m; if its coordinates are millimetres set "
+                          "shape.scale = 0.001 (centimetres: 0.01)", MeshWarning, stacklevel=2)
         bodies.append(Body(st.name, fixed, np.array(st.position_m, float), st.heading_deg,
                            np.array(st.reference_point_m, float), st.motion, st.friction))
         leaving = leaves_domain(bodies[-1], scenario)

@@ -45,6 +45,16 @@ def _scene(animation: Animation, size: tuple[int, int], settings: ViewSettings |
     return scene
 
 
+def _frame_at(animation: Animation, t: float) -> int:
+    """The frame nearest time t; ValueError for a t more than half a frame interval outside the frames' times."""
+    times = animation.times
+    half = 0.5 * float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    if not times[0] - half <= t <= times[-1] + half:
+        raise ValueError(f"time {t:g} is outside the frames' times, {times[0]:g} to {times[-1]:g} "
+                         f"({len(times)} frames)")
+    return animation.nearest_frame(t)
+
+
 def export_images(animation: Animation, out_dir, times: Sequence[float] | None = None,
                   frames: Sequence[int] | None = None, size=(1280, 720), fmt: str = "png",
                   settings: ViewSettings | None = None, view: str = "reset", camera=None,
@@ -65,7 +75,7 @@ def export_images(animation: Animation, out_dir, times: Sequence[float] | None =
     if times is not None and frames is not None:
         raise ValueError("give times or frames, not both")
     if times is not None:
-        ks = [animation.nearest_frame(t) for t in times]
+        ks = [_frame_at(animation, t) for t in times]
     elif frames is not None:
         ks = [range(animation.n_frames)[int(k)] for k in frames]
     else:
