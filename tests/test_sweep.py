@@ -84,6 +84,12 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert np.isfinite(ds["resistance_std"].values).all()
     assert (ds["resistance_peak"].values >= ds["resistance_mean"].values).all()
     assert (ds["resistance_p99"].values > ds["resistance_p95"].values).all()
+    # the ship heads along +x, so its resistance is -Fx over the same window; every component has its statistics
+    assert np.allclose(ds["Fx_mean"].values, -ds["resistance_mean"].values, rtol=1e-9)
+    assert np.allclose(ds["Fx_std"].values, ds["resistance_std"].values, rtol=1e-6)
+    assert ((ds["Fy_min"] <= ds["Fy_mean"]) & (ds["Fy_mean"] <= ds["Fy_max"])).all()
+    assert ds["Mz_max"].attrs["units"] == "N m" and ds["Fz_std"].attrs["units"] == "N"
+    assert np.isfinite(ds["Mz_max"].values).all() and (ds["Fz_std"].values > 0).all()
     # each entry is that case's own results file, run with that case's values
     case = next(c for c in cases(sweep) if c["values"] == {"speed_m_s": 1.0, "concentration": 0.3})
     results = out / case_dir(case["name"]) / "results.nc"

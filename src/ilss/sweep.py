@@ -413,10 +413,15 @@ def run_case(case: dict, outdir) -> dict:
     return result
 
 
+#: statistics of each load component (interval means over the steady window) that a sweep collects
+COMPONENT_STATS = ("mean", "std", "min", "max")
+
+
 def summarize(path) -> dict[str, dict[str, float]]:
-    """Ice resistance of every structure in a results file: {structure: {mean, std, peak, p95, p99,
-    peak_frequency_Hz}} [N, Hz]: mean, std, peak from loads.ice_resistance, the rest from
-    analysis.statistics (over the same steady window)."""
+    """The loads of every structure in a results file, by the sweep's variable names [N, N m, Hz]:
+    resistance_{mean, std, peak} from loads.ice_resistance (peak: the largest of any time step),
+    resistance_{p95, p99, peak_frequency_Hz} and {Fx, Fy, Fz, Mx, My, Mz}_{mean, std, min, max} (of the interval
+    means) from analysis.statistics, all over the same steady window."""
     from .analysis.statistics import structure_statistics
     from .loads import ice_resistance
 
@@ -424,10 +429,28 @@ def summarize(path) -> dict[str, dict[str, float]]:
         stats = structure_statistics(ds)
         out = {}
         for r in ice_resistance(ds):
-            s = stats[r.structure]["resistance"]
-            out[r.structure] = {"mean": r.mean_N, "std": r.std_N, "peak": r.peak_N, "p95": s.p95, "p99": s.p99,
-                                "peak_frequency_Hz": s.peak_frequency_Hz}
+            per = stats[r.structure]
+            s = per["resistance"]
+            row = {"resistance_mean": r.mean_N, "resistance_std": r.std_N, "resistance_peak": r.peak_N,
+                   "resistance_p95": s.p95, "resistance_p99": s.p99,
+                   "resistance_peak_frequency_Hz": s.peak_frequency_Hz}
+            for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"):
+                row.update({f"{q}_{key}": getattr(per[q], key) for key in COMPONENT_STATS})
+            out[r.structure] = row
     return out
+
+
+def _attributes(name: str) -> dict[str, str]:
+    """Units and description of a sweep variable named by ``summarize``."""
+    quantity, key = name.split("_", 1)
+    if quantity == "resistance":
+        what = "ice resistance (the load along the load axis)"
+        if key == "peak":
+            key = "largest of any time step"
+    else:
+        what = f"{quantity} (world axes; moments about the structure's reference point), of the interval means"
+    units = "Hz" if key.endswith("Hz") else ("N m" if quantity.startswith("M") else "N")
+    return {"units": units, "long_name": f"{what}, {key} over the steady window"}
 
 
 def _client(scheduler, workers):
@@ -500,8 +523,8 @@ def _coord(values: list) -> list:
 
 
 def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.Dataset:
-    """The sweep's Dataset from its case folders: resistance_mean/std/peak [N] (NaN where a case failed),
-    status ("complete", "skipped" = complete from an earlier run, "failed", "missing"), error, seconds.
+    """The sweep's Dataset from its case folders: the loads of ``summarize`` (resistance_mean/std/peak/p95/p99 [N],
+    Fx_mean ... Mz_max [N, N m]; NaN where a case failed), status ("complete", "skipped" = complete from an earlier run, "failed", "missing"), error, seconds.
 
     One dimension per parameter (seed included); a ``structure`` dimension only with several structures.
     """
@@ -543,14 +566,13 @@ def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.
             for key, value in summary.get(sname, {}).items():
                 arr = stats.setdefault(key, np.full(shape + (nstruct,), np.nan))
                 arr[idx + (k,)] = value
-    for key in ("mean", "std", "peak"):
+    for key in ("resistance_mean", "resistance_std", "resistance_peak"):
         stats.setdefault(key, np.full(shape + (nstruct,), np.nan))
     dims = tuple(names)
     data = {}
     for key, arr in stats.items():
         values, d = (arr[..., 0], dims) if len(structures) <= 1 else (arr, dims + ("structure",))
-        data[f"resistance_{key}"] = (d, values, {"units": "Hz" if key.endswith("Hz") else "N",
-                                                 "long_name": f"ice resistance, {key} over the steady window"})
+        data[key] = (d, values, _attributes(key))
     data["status"] = (dims, status.astype(str), {"long_name": "complete, skipped (complete before), failed"})
     data["error"] = (dims, error.astype(str), {"long_name": "why the case failed"})
     data["seconds"] = (dims, seconds, {"units": "s", "long_name": "wall-clock time of the case in this run"})
