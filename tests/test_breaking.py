@@ -95,6 +95,16 @@ def test_a_moving_structure_sets_the_direction_and_the_advance():
     assert sorted(b.length_m.tolist()) == pytest.approx([D, 2 * D, 3 * D], rel=1e-12)  # along -x: same extents
 
 
+@pytest.mark.parametrize("ice, advance", [
+    ('field = "level"\n[ice.level]\nfixed_edges = ["x_max"]\n', 0.0),  # held at rest: the current moves it not
+    ('field = "level"\ndrift_m_s = [0.2, 0.0, 0.0]\n[ice.level]\nfixed_edges = ["x_max"]\n', 0.6),  # held, drifting
+    ('field = "bonded_floes"\n', 0.9)])  # no held edges: the current carries it, 0.3 m/s for 3 s
+def test_the_ice_advances_as_its_held_edges_move_else_as_the_current_carries_it(ice, advance):
+    ds = _row_results(CLUSTERS, [0, 2, 5, 6])
+    ds.attrs["scenario"] = f'name = "row"\n[water]\ncurrent_m_s = [0.3, 0.0, 0.0]\n[ice]\n{ice}'
+    assert ice_breaking(ds, start_s=0.0).advance_m == pytest.approx(advance, abs=1e-12)
+
+
 def test_bonds_are_counted_from_the_last_sample_at_or_before_each_frame():
     ds = _row_results(CLUSTERS, [0, 2, 5, 6])
     t = np.array([0.0, 0.7, 1.4, 2.1, 2.8])  # samples that do not fall on the frames (0, 1, 2, 3 s)

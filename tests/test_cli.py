@@ -127,6 +127,15 @@ def test_report_command_writes_html_and_prints_the_table(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "Loads over the steady window" in out and "resistance" in out
     assert '<section id="statistics"' in (tmp_path / "report.html").read_text()
+    import csv
+
+    from ilss.analysis.statistics import structure_statistics
+    with open(tmp_path / "report_statistics.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["quantity"] for r in rows] == ["Fx", "Fy", "Fz", "Mx", "My", "Mz", "resistance"]
+    stats = structure_statistics(tmp_path / "results.nc")["barge"]
+    assert float(rows[6]["mean"]) == pytest.approx(stats["resistance"].mean, rel=1e-12)
+    assert float(rows[5]["p99"]) == pytest.approx(stats["Mz"].p99, rel=1e-12)
     assert main(["report", str(tmp_path / "nothing.nc")]) == EXIT_BAD_INPUT
 
 

@@ -8,7 +8,7 @@ import xarray as xr
 
 from ilss.cli import main
 from ilss.floes import FloeSet
-from ilss.loads import ice_resistance, load_direction, panel_pressure, steady_start
+from ilss.loads import ice_resistance, load_direction, panel_pressure, panel_pressure_series, steady_start
 from ilss.scenario import Motion, parse_scenario, scenario_from_dict
 from ilss.simulation import LoadsCsv, ResultsReporter, Simulation
 from ilss.structures import Body, submerged
@@ -228,3 +228,48 @@ def test_the_load_axis_follows_whether_and_which_way_the_body_moves(motion, alon
     heading = np.array([0.0, 1.0, 0.0])
     expected = {"-heading": -heading, "heading": heading, "drift": heading}[along]
     assert name == along and e == pytest.approx(expected, abs=1e-15)
+
+
+def test_the_wall_force_series_carries_the_impulse_of_a_short_impact(tmp_path):
+    """A dry floe (m = rho V) at 2 m/s into a wall, samples every 0.05 s, the impact some 0.03 s long: the sum of
+    wall_force x interval is the floe's momentum change m (v0 - v1) (the samples are interval means, not one step's
+    force), to 1e-6."""
+    sc = make_scenario({"domain": {"walls": [{"point": [10.0, 0.0, 0.0], "normal": [-1.0, 0.0, 0.0]}]},
+                        "gravity_m_s2": 0.0, "time": {"duration_s": 3.0},
+                        "output": {"series_interval_s": 0.05}}, wet=False)
+    floes = FloeSet.from_arrays([1.0], [0.25], 920.0, [[5.0, 0.0, 0.0]], v=[[2.0, 0.0, 0.0]])
+    with Simulation(sc, floes, threads=1) as sim:
+        sim.reporters.append(ResultsReporter(sim, tmp_path / "results.nc"))
+        sim.run()
+        change = sim.m[0] * (np.array([2.0, 0.0, 0.0]) - sim.v[0])
+    with xr.open_dataset(tmp_path / "results.nc", engine="h5netcdf") as ds:
+        t, f = ds["time"].values, ds["wall_force"].values[:, 0]
+    assert sim.v[0, 0] < -0.1  # it rebounded
+    assert (np.diff(t)[:, None] * f[1:]).sum(axis=0) == pytest.approx(change, rel=1e-6, abs=1e-6 * change[0])
+
+
+def test_panel_pressure_series_is_a_moving_mean_of_whole_samples_never_shorter_than_one(tmp_path):
+    """Samples every 0.5 s of F_n = 0, 0, 600, 0, 0, ... on a 2 m² panel: a 1 s window (2 samples) gives 150 Pa
+    twice; the default 0.1 s window is widened to one sample (300 Pa) and says so; 0.1 s asked for is refused."""
+    force = np.zeros((9, 1))
+    force[2] = 600.0
+    ds = xr.Dataset({"panel_normal_force": (("sample", "panel"), force), "panel_area": (("panel",), [2.0])},
+                    coords={"time": ("sample", np.arange(9) * 0.5)},
+                    attrs={"scenario": scenario_from_dict({"output": {"series_interval_s": 0.5}}).to_toml()})
+    t, p, window = panel_pressure_series(ds, window_s=1.0)
+    assert window == 1.0 and t[0] == 0.5 and p[:, 0].tolist() == [0.0, 150.0, 150.0, 0, 0, 0, 0, 0]
+    t, p, window = panel_pressure_series(ds)
+    assert window == 0.5 and len(t) == 9 and p[:, 0].max() == 300.0
+    assert panel_pressure(ds)[1][0] == 300.0 and panel_pressure(ds, start_s=1.5)[1][0] == 0.0
+    with pytest.raises(ValueError, match=r"window_s = 0.1 s is shorter than the samples' interval, 0.5 s"):
+        panel_pressure_series(ds, window_s=0.1)
+
+
+def test_a_pressure_window_shorter_than_the_series_interval_is_warned_of():
+    from ilss.structures import build_bodies
+    from ilss.scenario import ScenarioWarning
+    sc = scenario_from_dict({"output": {"series_interval_s": 0.5}, "structures": [{"name": "p", "shape": {
+        "kind": "pile"}}]})
+    with pytest.warns(ScenarioWarning, match="pressure_window_s = 0.1 s is shorter than output.series_interval_s "
+                                             "= 0.5 s: the panel pressures will be means over 0.5 s"):
+        build_bodies(sc)

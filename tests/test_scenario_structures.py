@@ -72,6 +72,18 @@ def test_a_mesh_in_millimetres_is_warned_of_and_the_empty_field_says_why(tmp_pat
     assert np.ptp(body.mesh.vertices[:, 0]) == pytest.approx(20.0)
 
 
+def test_a_hull_file_with_its_keel_at_the_waterline_is_warned_of(tmp_path):
+    write_ilss_hull(box((-10, -3, 0), (10, 3, 4)), tmp_path / "keel0.txt")  # keel at z = 0: wholly above water
+    data = {"structures": [{"name": "barge", "shape": {"kind": "file", "path": "keel0.txt"}}]}
+    with pytest.warns(MeshWarning, match=r"wholly above the waterline \(its lowest point at z = 0 m\).*"
+                                         r"position_m\[2\] = -draught"):
+        build_bodies(scenario_from_dict(data), tmp_path)
+    data["structures"][0]["position_m"] = [0.0, 0.0, -2.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        build_bodies(scenario_from_dict(data), tmp_path)
+
+
 def test_floes_overlapping_or_inside_a_structure_are_left_out():
     sc = scenario_from_dict({
         "domain": {"x_min": -40.0, "x_max": 40.0, "y_min": -20.0, "y_max": 20.0},

@@ -52,6 +52,9 @@ def test_window_selects_samples_and_short_windows_give_nan_frequency():
     assert short.mean == pytest.approx(x[(t >= 10.0) & (t <= 10.32)].mean())
     empty = signal_stats(t, x, start_s=500.0)
     assert empty.samples == 0 and math.isnan(empty.mean)
+    for level in (0.0, 5.0, -3e6):  # a constant load (none, or a floe resting on a deck) has no frequency
+        steady = signal_stats(t, np.full_like(t, level))
+        assert math.isnan(steady.peak_frequency_Hz) and steady.std == 0.0 and steady.peaks == 0
 
 
 def test_spectrum_satisfies_parseval():

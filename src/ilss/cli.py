@@ -259,16 +259,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 @contextlib.contextmanager
 def _show_warnings():
-    """Within it, a mesh repair or a motion leaving the domain prints as one 'warning: ...' line on stderr; other
-    warnings as Python shows them."""
+    """Within it, a scenario warning (a mesh repaired, a motion leaving the domain, ...) prints as one 'warning: ...'
+    line on stderr; other warnings as Python shows them."""
     import warnings
 
-    from .structures import MeshWarning, MotionWarning
+    from .scenario import ScenarioWarning
 
     shown = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, (MeshWarning, MotionWarning)):
+        if issubclass(category, ScenarioWarning):
             print(f"warning: {message}", file=sys.stderr)
         else:
             shown(message, category, filename, lineno, file, line)
@@ -398,7 +398,7 @@ def _bad_input() -> tuple[type[Exception], ...]:
 
 
 def _report(results: Path, output: str | None, start: float | None) -> int:
-    """ilss report: the HTML report and the statistics table on the terminal."""
+    """ilss report: the HTML report, the statistics table on the terminal and beside the report as CSV."""
     from rich.console import Console
     from rich.table import Table
 
@@ -417,9 +417,12 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
             raise ScenarioError(f"--start {start:g}: allowed 0 <= start < {end:g} s, the end of the run in {results}")
     html_path = Path(output) if output else results.with_name("report.html")
     _refuse_overwriting_input(html_path, results)
+    csv_path = html_path.with_name(f"{html_path.stem}_statistics.csv")
+    _refuse_overwriting_input(csv_path, results)
     html = build_report(results, html_path, start)
     rows = summary_rows(results, start)
     if rows:
+        _write_rows(csv_path, rows)
         table = Table(title="Loads over the steady window (forces in N, moments in N m; interval means)")
         cols = [c for c in rows[0] if c not in ("start_s", "end_s", "samples")]
         for col in cols:
@@ -430,8 +433,18 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     line = _breaking_line(results, start)
     if line:
         print(line)
-    print(f"wrote {html}")
+    print(f"wrote {html}" + (f" and {csv_path}" if rows else ""))
     return 0
+
+
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    """The statistics table as CSV: one row per structure and quantity, its columns as the table's (N, N m, s, Hz)."""
+    import csv
+
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
 
 
 def _breaking_line(results: Path, start: float | None) -> str:

@@ -117,25 +117,38 @@ def load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
     return load_axis(heading, int(np.sign(travel[-1] - travel[0])) if np.ptp(travel) > 0 else 0, sc.ice_velocity_h())
 
 
-def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(mean, peak) panel pressure over time >= start_s [Pa], each sample averaged over window_s first.
+def panel_pressure_series(results, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+    """(time [s], pressure (time, panel) [Pa], window [s]): p = F_n / A of each panel, a moving mean over window_s.
 
-    window_s defaults to the scenario's loads.pressure_window_s (rounded to whole samples).
+    window_s defaults to the scenario's loads.pressure_window_s, rounded to whole samples; a default shorter than
+    one sample interval is widened to one (the panel forces are stored as interval means), and the window returned
+    says so; a window_s given here that is shorter is refused. The times are those at which each window ends.
     """
     ds = open_results(results)
     if "panel_normal_force" not in ds:
         raise ScenarioError(f"{results if not isinstance(results, xr.Dataset) else 'the results'}: the run has no "
                             "structure, so no panel pressures")
     time = ds["time"].values
+    interval = float(np.median(np.diff(time))) if len(time) > 1 else 1.0
     if window_s is None:
         window_s = parse_scenario(ds.attrs["scenario"], "results scenario").loads.pressure_window_s
-    dt = float(np.median(np.diff(time))) if len(time) > 1 else 1.0
-    width = max(1, int(round(window_s / dt)))
+    elif window_s < 0.5 * interval:
+        raise ValueError(f"window_s = {window_s:g} s is shorter than the samples' interval, {interval:g} s "
+                         "(output.series_interval_s): the panel forces are stored as means over it")
     p = ds["panel_normal_force"].values / ds["panel_area"].values[None, :]
+    if not len(p):
+        return time, p, float(window_s)
+    width = min(max(1, int(round(window_s / interval))), max(len(p), 1))  # at most the whole run
     kernel = np.ones(width) / width
-    smooth = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="valid"), 0, p) if len(p) >= width else p
-    t_smooth = time[width - 1:] if len(p) >= width else time
-    sel = t_smooth >= start_s
+    smooth = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="valid"), 0, p)
+    return time[width - 1:], smooth, width * interval
+
+
+def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(mean, peak) panel pressure over time >= start_s [Pa], each sample averaged over a window first
+    (panel_pressure_series)."""
+    t, p, _ = panel_pressure_series(results, window_s)
+    sel = t >= start_s
     if not sel.any():
         return np.zeros(p.shape[1]), np.zeros(p.shape[1])
-    return smooth[sel].mean(axis=0), smooth[sel].max(axis=0)
+    return p[sel].mean(axis=0), p[sel].max(axis=0)

@@ -43,7 +43,7 @@ _SERIES = {
     "max_overlap_fraction": (("sample",), "1", "largest overlap delta/(r_i + r_j) since the previous sample "
                              "(walls and structures: delta/r; where ice crushes at a structure, its elastic part)"),
     "deep_contacts": (("sample",), "1", "floe-floe contacts whose centre disks intersect (too large dt or speed)"),
-    "wall_force": (("sample", "wall", "xyz"), "N", "force of the ice on each wall"),
+    "wall_force": (("sample", "wall", "xyz"), "N", "force of the ice on each wall, mean over the sample's interval"),
     "submerged_volume": (("sample",), "m3", "total submerged ice volume"),
 }
 # with bonds (level ice, bonded floes)
@@ -313,7 +313,7 @@ class ResultsFile:
         f["max_overlap_fraction"][k] = sim.max_overlap_fraction
         f["deep_contacts"][k] = sim.deep_contacts
         if sim.n_walls:
-            f["wall_force"][k] = sim.wall_loads()
+            f["wall_force"][k] = sim.take_wall_interval()
         f["submerged_volume"][k] = float(np.sum(sim.vsub))
         if sim.bonds is not None:
             f["broken_bonds"][k] = sim.bonds.broken_total

@@ -28,6 +28,10 @@ class ScenarioError(ValueError):
     """A scenario that cannot be used; the message names the key and what is allowed."""
 
 
+class ScenarioWarning(UserWarning):
+    """A scenario that runs but may not give what was meant; the message says what to check."""
+
+
 def _scalar_types(annotation) -> set[type]:
     """The scalar types a field takes (bool, int, float, str; a Literal's values count by their type), through
     unions, lists and Annotated; empty for a table (a model)."""
@@ -116,7 +120,7 @@ class Diameter(_Section):
     )
     mean_m: float = Field(6.0, gt=0, description="Mean outer diameter [m].")
     spread_m: float = Field(2.0, ge=0, description="Half-width (uniform) or standard deviation (lognormal) [m].")
-    min_m: float = Field(2.0, gt=0, description="Smallest diameter [m]; must exceed the thickness.")
+    min_m: float = Field(2.0, gt=0, description="Smallest diameter [m]; at least the thickness (D = h is a sphere).")
     max_m: float = Field(15.0, gt=0, description="Largest diameter [m].")
     fill_min_m: float | None = Field(
         None, gt=0, description="Smallest floe that may fill the voids between floes when the concentration is "
@@ -518,7 +522,8 @@ class TankShape(_Section):
 
 
 class MeshFileShape(_Section):
-    """A triangle mesh from a file: the ILSS hull file (.txt/.dat/.hull), STL, OBJ or PLY."""
+    """A triangle mesh from a file: the ILSS hull file (.txt/.dat/.hull), STL, OBJ or PLY. Its axes are the body
+    frame: x forward (a ship's bow towards +x, its heading), y to port, z up, z = 0 at the waterline."""
 
     kind: Literal["file"] = "file"
     path: str = Field(description="Mesh file; a relative path is relative to the scenario file.")

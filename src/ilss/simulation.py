@@ -176,6 +176,8 @@ class Simulation:
         self.wall_hist = np.zeros((n, self.n_walls, 3))
         self.wall_force = np.zeros((n, self.n_walls, 3))
         self.wall_stats = np.zeros((n, 2))
+        self.wall_load_sum = np.zeros((self.n_walls, 3))  # sum of wall_loads() over the steps of the interval
+        self.wall_steps_summed = 0
         # hydrodynamics
         h = sc.hydro
         self.tables = hydro.element_tables(h.rings, h.rim_rings, h.sectors)
@@ -402,6 +404,8 @@ class Simulation:
                                 self.wall_p, self.wall_n, self.wall_mu, c.structure_stiffness_factor,
                                 c.tangential_ratio, self.zeta_wall, dt, self.wall_hist, self.force, self.torque,
                                 self.wall_force, self.wall_stats)
+            self.wall_load_sum += self.wall_loads()
+            self.wall_steps_summed += 1
         if self.structures.n:
             self._structure_forces(dt)
         if self.bonds is not None:
@@ -559,8 +563,15 @@ class Simulation:
         return f
 
     def wall_loads(self) -> np.ndarray:
-        """Force of the ice on each wall, (walls, 3) [N]."""
+        """Force of the ice on each wall in the last step, (walls, 3) [N]."""
         return self.wall_force.sum(axis=0)
+
+    def take_wall_interval(self) -> np.ndarray:
+        """Mean force of the ice on each wall over the steps since the last call, (walls, 3) [N]; starts anew."""
+        out = self.wall_load_sum / max(self.wall_steps_summed, 1)
+        self.wall_load_sum = np.zeros_like(self.wall_load_sum)
+        self.wall_steps_summed = 0
+        return out
 
     def check_stability(self) -> None:
         """Raise SimulationUnstable with a diagnosis if the state is no longer physical."""

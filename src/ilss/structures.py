@@ -21,10 +21,10 @@ from .kernels.triangle import winding_numbers
 from .kernels import structure as kstructure
 from .mesh import MeshError, TriMesh, check_mesh, read_mesh
 from .motion import SurgeModel, speed_at, table_distance, travel_sign
-from .scenario import Motion, Scenario, ScenarioError, Structure
+from .scenario import Motion, Scenario, ScenarioError, ScenarioWarning, Structure
 
 
-class MeshWarning(UserWarning):
+class MeshWarning(ScenarioWarning):
     """A mesh was repaired, or is implausibly large; the message says what was changed or what to check."""
 
 
@@ -32,7 +32,7 @@ class MeshWarning(UserWarning):
 MAX_PLAUSIBLE_SPAN_M = 2000.0
 
 
-class MotionWarning(UserWarning):
+class MotionWarning(ScenarioWarning):
     """A structure's prescribed motion takes it out of a non-periodic side of the domain within the run."""
 
 
@@ -138,11 +138,21 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
         if st.shape.kind == "file" and span > MAX_PLAUSIBLE_SPAN_M:
             warnings.warn(f"{where}: the mesh spans {span:g} m; if its coordinates are millimetres set "
                           "shape.scale = 0.001 (centimetres: 0.01)", MeshWarning, stacklevel=2)
+        lowest = float(fixed.vertices[:, 2].min()) + st.position_m[2]
+        if st.shape.kind == "file" and lowest >= 0.0:
+            warnings.warn(f"{where}: the mesh lies wholly above the waterline (its lowest point at z = {lowest:g} m), "
+                          "so no ice below the surface reaches it; a hull file's z = 0 is its waterline: move it "
+                          "down with position_m[2] = -draught", MeshWarning, stacklevel=2)
         bodies.append(Body(st.name, fixed, np.array(st.position_m, float), st.heading_deg,
                            np.array(st.reference_point_m, float), st.motion, st.friction))
         leaving = leaves_domain(bodies[-1], scenario)
         if leaving:
             warnings.warn(f"{where}: {leaving}", MotionWarning, stacklevel=2)
+    window, interval = scenario.loads.pressure_window_s, scenario.output.series_interval_s
+    if bodies and window < interval:
+        warnings.warn(f"loads.pressure_window_s = {window:g} s is shorter than output.series_interval_s = "
+                      f"{interval:g} s: the panel pressures will be means over {interval:g} s; set "
+                      f"output.series_interval_s <= {window:g} s for the window asked", ScenarioWarning, stacklevel=2)
     return bodies
 
 

@@ -14,8 +14,12 @@ A sweep file (TOML) names a base scenario and lists of values; the cases are the
 Each case runs in ``OUTDIR/<case name>/`` (``results.nc``, ``case.json``); a case whose results file
 is complete and holds the same scenario is not run again. Each attempt at a case writes into a private folder
 and moves its files in at the end, so a worker killed mid-write or a case run twice at once spoils nothing.
-``run_sweep`` gathers the ice resistance of every case into one Dataset with a dimension per parameter
+``run_sweep`` gathers the loads of every case into one Dataset with a dimension per parameter
 (``OUTDIR/sweep.nc``).
+
+``drift_m_s`` (ice.drift_m_s along x) is the floes' initial velocity, which the water's drag takes away unless
+held edges keep it; ice kept drifting past a fixed structure is swept with ``current_m_s`` (water.current_m_s
+along x, which carries ice that starts at rest).
 """
 
 from __future__ import annotations
@@ -55,11 +59,13 @@ ALIASES: dict[str, tuple] = {
     "thickness_m": ("ice", "thickness_m"),
     "diameter_m": ("ice", "diameter", "mean_m"),
     "drift_m_s": ("ice", "drift_m_s", 0),
+    "current_m_s": ("water", "current_m_s", 0),
     "seed": ("seed",),
 }
 #: axis labels of the plots
 LABELS = {"speed_m_s": "speed [m/s]", "concentration": "concentration [-]", "thickness_m": "thickness [m]",
-          "diameter_m": "floe diameter [m]", "drift_m_s": "ice drift [m/s]"}
+          "diameter_m": "floe diameter [m]", "drift_m_s": "initial ice drift [m/s]",
+          "current_m_s": "current [m/s]"}
 #: environment of LocalCluster workers: one thread each (no oversubscription of the cores)
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 #: prefix of the private folder of one attempt at a case, inside the case's folder
@@ -524,7 +530,8 @@ def _coord(values: list) -> list:
 
 def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.Dataset:
     """The sweep's Dataset from its case folders: the loads of ``summarize`` (resistance_mean/std/peak/p95/p99 [N],
-    Fx_mean ... Mz_max [N, N m]; NaN where a case failed), status ("complete", "skipped" = complete from an earlier run, "failed", "missing"), error, seconds.
+    Fx_mean ... Mz_max [N, N m]; NaN where a case failed), status ("complete", "skipped" = complete from an earlier
+    run, "failed", "missing"), error, seconds.
 
     One dimension per parameter (seed included); a ``structure`` dimension only with several structures.
     """

@@ -16,9 +16,10 @@ for a cone; along a ship's side it is the width. Pieces freed by every structure
 below are those of the structure chosen.
 
 The relative advance of the ice over the window is (v_ice . e) T - (x_body(end) - x_body(start)) . e [m],
-with v_ice the scenario's ice drift: the velocity the sheet's held edges keep (not the current), so that the
-bonds broken per metre of advance and the advance per piece can be compared between runs and with field
-observations. For a sheet that is not driven by held edges it is an upper bound.
+with v_ice the velocity the sheet's held edges keep (ice.drift_m_s, whatever the current) where it has held edges,
+else the ice's velocity over the ground (Scenario.ice_velocity_h: the drift, or the current that carries ice at
+rest), so that the bonds broken per metre of advance and the advance per piece can be compared between runs and with
+field observations. For ice that the current or its drift does not keep moving it is an upper bound.
 """
 
 from __future__ import annotations
@@ -148,7 +149,7 @@ def _ice_breaking(ds: xr.Dataset, k: int, start_s: float | None, end_s: float | 
         body = (ds["structure_position"].values[last, k] - ds["structure_position"].values[first, k]) @ e
     else:
         e, body = np.array([1.0, 0.0, 0.0]), 0.0
-    advance = float(np.asarray(sc.ice_velocity_h()) @ e[:2] * (t1 - t0) - body)
+    advance = float(np.asarray(_ice_velocity(sc)) @ e[:2] * (t1 - t0) - body)
     across = np.array([-e[1], e[0]])
 
     # the broken-bond count of the last sample at or before each end of the window
@@ -186,3 +187,11 @@ def breaking_summary(b: IceBreaking) -> str:
     return (f"{b.pieces} pieces freed from the sheet in {b.start_s:g}-{b.end_s:g} s ({b.advance_m:.2f} m of ice "
             f"advance): {b.single_elements} single elements, {shape}; {b.bonds_broken} bonds broken "
             f"({per_m} per metre of advance)")
+
+
+def _ice_velocity(sc) -> tuple[float, float]:
+    """The ice's horizontal velocity for the advance [m/s]: a sheet with held edges moves as they do
+    (ice.drift_m_s); other ice as Scenario.ice_velocity_h."""
+    if sc.ice.field != "floes" and sc.ice.level.fixed_edges:
+        return float(sc.ice.drift_m_s[0]), float(sc.ice.drift_m_s[1])
+    return sc.ice_velocity_h()

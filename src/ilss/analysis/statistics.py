@@ -79,7 +79,8 @@ def spectrum(t, x, start_s=None, end_s=None, segment_s=None) -> tuple[np.ndarray
 def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> SignalStats:
     """Statistics of x(t) over start_s <= t <= end_s [s] (None: the whole record); see SignalStats.
 
-    An empty window gives nan statistics with samples = 0; fewer than 8 samples give a nan frequency.
+    An empty window gives nan statistics with samples = 0; fewer than 8 samples, or a constant signal, give a nan
+    frequency.
     """
     tw, xw = _window(t, x, start_s, end_s)
     n = len(xw)
@@ -91,7 +92,8 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
     peaks = len(find_peaks(xw, height=mean + std, distance=distance)[0]) if n > 2 else 0
     f, psd = _spectrum(tw, xw, None)
     pos = f > 0
-    peak_f = float(f[pos][np.argmax(psd[pos])]) if pos.any() else float("nan")
+    steady = std <= 1e-12 * max(abs(mean), np.finfo(float).tiny)  # a constant signal has no peak frequency
+    peak_f = float(f[pos][np.argmax(psd[pos])]) if pos.any() and not steady else float("nan")
     p95, p99 = np.percentile(xw, [95.0, 99.0])
     return SignalStats(mean, std, float(xw.min()), float(xw.max()), float(p95), float(p99), int(peaks),
                        peak_f, n, float(tw[0]), float(tw[-1]))
