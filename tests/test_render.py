@@ -284,6 +284,18 @@ def test_ilss_render_writes_images_of_a_results_file_without_display(results, tm
     assert img.shape[:2] == (136, 240) and len(np.unique(img.reshape(-1, img.shape[2]), axis=0)) > 10
 
 
+def test_ilss_render_takes_the_colour_range_map_and_background(results, tmp_path):
+    run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path), "--size", "240x136", "--background",
+                    "#ffffff", "--range", "0,1000", "--colour-map", "viridis")
+    assert run.returncode == 0, run.stderr
+    img = iio.imread(tmp_path / "frame_00001.png")
+    assert (img[2, 120, :3] == 255).all()  # the top edge: background
+    for bad, why in ((["--range", "2,1"], "LO must be below HI"), (["--colour-map", "nope"], "matplotlib colour map"),
+                     (["--background", "white"], "#RRGGBB")):
+        run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / "x"), *bad)
+        assert run.returncode == 2 and why in run.stderr
+
+
 def test_ilss_render_writes_a_video_of_a_3da_file_without_display(threeda, tmp_path):
     out = tmp_path / "anim.mp4"
     run = _headless(str(threeda), "--video", str(out), "--size", "160x96", "--first", "1")

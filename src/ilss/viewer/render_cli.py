@@ -1,6 +1,7 @@
 """``ilss render``: images or a video of a results file or 3DA file, offscreen (no display needed).
 
     ilss render FILE --time 10,30,60 -o frames/ [--size 1280x720] [--format png|bmp] [--colour-by speed]
+                [--range 0,2] [--colour-map viridis] [--background #ffffff]
     ilss render FILE --video out.mp4 [--fps 10] [--first K] [--last K] [--size 1280x720] [--codec mjpeg]
 
 This module imports no VTK until the command runs, so ``ilss --help`` works without the ``view`` extra.
@@ -33,6 +34,33 @@ def _times(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"times {text!r}: expected numbers [s] separated by commas") from None
 
 
+def _range(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"range {text!r}: expected LO,HI in the colour quantity's unit, e.g. "
+                                         "0,2") from None
+    if not lo < hi:
+        raise argparse.ArgumentTypeError(f"range {text!r}: LO must be below HI")
+    return lo, hi
+
+
+def _colour(text: str) -> tuple[float, float, float]:
+    value = text.strip().lstrip("#")
+    if len(value) != 6 or any(c not in "0123456789abcdefABCDEF" for c in value):
+        raise argparse.ArgumentTypeError(f"colour {text!r}: expected #RRGGBB, e.g. #1c2130")
+    return tuple(int(value[k:k + 2], 16) / 255.0 for k in (0, 2, 4))
+
+
+def _colour_map(text: str) -> str:
+    from matplotlib import colormaps
+
+    if text not in colormaps:
+        raise argparse.ArgumentTypeError(f"colour map {text!r}: expected a matplotlib colour map, e.g. coolwarm, "
+                                         "viridis, turbo")
+    return text
+
+
 def add_parser(sub) -> argparse.ArgumentParser:
     """The ``render`` subcommand on an argparse subparsers object."""
     p = sub.add_parser("render", help="images (PNG/BMP) or a video (MP4/AVI) of a results or 3DA file, offscreen")
@@ -47,6 +75,12 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--size", type=_size, default=(1280, 720), metavar="WxH", help="pixels (default: 1280x720)")
     p.add_argument("--colour-by", "--color-by", dest="colour_by", choices=COLOUR_CHOICES, default="speed",
                    help="floe colour (default: speed)")
+    p.add_argument("--range", type=_range, default=None, metavar="LO,HI", dest="colour_range",
+                   help="the colour map's range in the quantity's unit (default: the data's min..max over all frames)")
+    p.add_argument("--colour-map", "--color-map", dest="colour_map", type=_colour_map, default="coolwarm",
+                   help="a matplotlib colour map (default: coolwarm, blue to red)")
+    p.add_argument("--background", type=_colour, default=None, metavar="#RRGGBB",
+                   help="background colour (default: #1c212b, dark blue-grey)")
     p.add_argument("--view", choices=VIEW_CHOICES, default="reset", help="camera preset (default: reset)")
     p.add_argument("--fps", type=float, default=10, help="video frames per second (default: 10)")
     p.add_argument("--first", type=int, default=0, help="first frame of the video (default: 0)")
@@ -80,7 +114,9 @@ def _render(args) -> int:
     with Animation.open(path) as anim:
         if not anim.n_frames:
             raise ValueError(f"{path}: no complete frames to render")
-        settings = ViewSettings(colour_by=args.colour_by)
+        chosen = {"background": args.background} if args.background is not None else {}
+        settings = ViewSettings(colour_by=args.colour_by, colour_range=args.colour_range, colour_map=args.colour_map,
+                                **chosen).check()
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames"),
                    TimeRemainingColumn())
         with Progress(*columns, disable=args.quiet) as bar:
