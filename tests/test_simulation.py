@@ -237,3 +237,34 @@ def test_unequal_floes_collide_with_the_harmonic_mean_stiffness_and_the_reduced_
     assert steps * sim.dt == pytest.approx(overlap_time, rel=0.02)
     rel = sim.v[1, 0] - sim.v[0, 0]
     assert rel / v0 == pytest.approx(e, rel=0.02)
+
+
+def test_a_tilted_disk_precesses_free_of_torque_about_its_angular_momentum():
+    """A disk tilted 30 deg with L = (0, 0, 2 I_d), dry and without gravity: its normal turns about L at
+    |L|/I_d (Euler's free symmetric top: n's component along L is constant, and n precesses at |L|/I_perp),
+    |n(3 s) - n_exact| < 1e-3."""
+    import math
+
+    tilt = math.radians(30.0)
+    q = [math.cos(tilt / 2), math.sin(tilt / 2), 0.0, 0.0]
+    sim = Simulation(make_scenario({"time": {"duration_s": 10.0}}, wet=False),
+                     FloeSet.from_arrays([1.75], [0.25], 920.0, [[0, 0, 0]], q=[q]))
+    sim.L[0] = [0.0, 0.0, 2.0 * sim.id[0]]
+    n0 = sim.nrm[0].copy()
+    sim.step(int(round(3.0 / sim.dt)))
+    phi = 2.0 * sim.time
+    axis = np.array([0.0, 0.0, 1.0])
+    exact = n0 * math.cos(phi) + np.cross(axis, n0) * math.sin(phi) + axis * (axis @ n0) * (1 - math.cos(phi))
+    assert np.linalg.norm(sim.nrm[0] - exact) < 1e-3
+
+
+def test_a_pair_across_the_periodic_seam_feels_the_force_of_the_same_pair_inside():
+    """Two spheres overlapping across the corner of a periodic box (both seams), and the same pair mid-box: the
+    same force, along the minimum-image line (to 1e-12)."""
+    sc = make_scenario({"domain": {"periodic_x": True, "periodic_y": True}}, wet=False)
+    r, gap = 0.25, 0.45
+    inside = Simulation(sc, FloeSet.from_arrays([0.0, 0.0], [r, r], 920.0, [[0, 0, 0], [gap, 0.1, 0]]))
+    # (99.8, 99.95) + (0.45, 0.1) wraps round both seams of the 200 m box to (-99.75, -99.95)
+    seam = Simulation(sc, FloeSet.from_arrays([0.0, 0.0], [r, r], 920.0, [[99.8, 99.95, 0], [-99.75, -99.95, 0]]))
+    assert inside.contacts == seam.contacts == 1
+    assert seam.force == pytest.approx(inside.force, rel=1e-12, abs=1e-9 * np.abs(inside.force).max())

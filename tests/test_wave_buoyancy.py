@@ -255,7 +255,7 @@ def test_a_small_floe_rides_a_wave_as_its_oscillator_says():
     assert 0.5 * (max(vx) - min(vx)) == pytest.approx(amp * omega * decay, rel=5e-3)
 
 
-def test_floes_start_lying_on_the_wave_and_turning_with_it():
+def test_floes_start_lying_on_the_wave_turning_and_moving_with_it():
     """A generated field in a wave starts with each floe's normal along the surface's (-grad eta, 1) and its angular
     velocity the rate at which that normal turns, a k w cos(th)/(1 + S^2) about (sin b, -cos b, 0) (S the slope),
     to rounding; so a floe on the wave's steady motion does not start by pitching at its own period."""
@@ -265,7 +265,7 @@ def test_floes_start_lying_on_the_wave_and_turning_with_it():
     amp, wavelength, beta = 0.5, 30.0, 30.0
     sc = scenario_from_dict({
         "domain": {"x_min": 0, "x_max": 60, "y_min": 0, "y_max": 60, "periodic_x": False, "periodic_y": False},
-        "ice": {"concentration": 0.5, "thickness_m": 0.4,
+        "ice": {"concentration": 0.5, "thickness_m": 0.4, "drift_m_s": [0.2, 0.0, 0.0],
                 "diameter": {"distribution": "uniform", "mean_m": 3.0, "spread_m": 1.0, "min_m": 2.0, "max_m": 4.0}},
         "water": {"depth_m": 200.0, "waves": {"height_m": 2 * amp, "length_m": wavelength, "direction_deg": beta}}})
     floes, _ = generate_ice_field(sc)
@@ -281,3 +281,9 @@ def test_floes_start_lying_on_the_wave_and_turning_with_it():
     assert np.allclose(normal, surface_normal, atol=1e-12)
     turning = (amp * k * omega * np.cos(theta) / (1 + slope ** 2))[:, None] * np.array([s, -c, 0.0])
     assert np.allclose(floes.w, turning, atol=1e-12)
+    # and moving with the drift plus the deep-water orbital velocity at its centre before it was raised by eta (a
+    # centre above the surface takes the surface's)
+    eta = amp * np.cos(theta)
+    orbit = amp * omega * np.exp(k * np.minimum(floes.x[:, 2] - eta, eta))
+    expected = np.column_stack([0.2 + orbit * np.cos(theta) * c, orbit * np.cos(theta) * s, orbit * np.sin(theta)])
+    assert np.allclose(floes.v, expected, rtol=1e-9, atol=1e-12)
