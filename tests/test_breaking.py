@@ -98,7 +98,8 @@ def test_a_moving_structure_sets_the_direction_and_the_advance():
 @pytest.mark.parametrize("ice, advance", [
     ('field = "level"\n[ice.level]\nfixed_edges = ["x_max"]\n', 0.0),  # held at rest: the current moves it not
     ('field = "level"\ndrift_m_s = [0.2, 0.0, 0.0]\n[ice.level]\nfixed_edges = ["x_max"]\n', 0.6),  # held, drifting
-    ('field = "bonded_floes"\n', 0.9)])  # no held edges: the current carries it, 0.3 m/s for 3 s
+    ('field = "bonded_floes"\n', 0.9),  # no held edges: the current carries it, 0.3 m/s for 3 s
+    ('field = "bonded_floes"\n[ice.level]\nfixed_edges = ["x_max"]\n', 0.9)])  # irregular floes hold no edges
 def test_the_ice_advances_as_its_held_edges_move_else_as_the_current_carries_it(ice, advance):
     ds = _row_results(CLUSTERS, [0, 2, 5, 6])
     ds.attrs["scenario"] = f'name = "row"\n[water]\ncurrent_m_s = [0.3, 0.0, 0.0]\n[ice]\n{ice}'

@@ -152,3 +152,23 @@ def test_results_file_can_be_read_while_the_run_writes_it(reference):
         proc.send_signal(signal.SIGINT)
         proc.wait(timeout=300)
     assert proc.returncode == 130
+
+
+def test_a_checkpoint_mid_interval_keeps_the_walls_running_mean(tmp_path):
+    """A floe against a wall, saved in the middle of a series interval: the resumed run's mean wall force over that
+    interval is bit for bit the uninterrupted run's (the sum so far and its step count travel in the checkpoint)."""
+    from ilss.checkpoint import load_checkpoint, save_checkpoint
+    from ilss.floes import FloeSet
+    from ilss.simulation import Simulation
+    from ilss.verification import make_scenario
+
+    sc = make_scenario({"domain": {"walls": [{"point": [10.0, 0.0, 0.0], "normal": [-1.0, 0.0, 0.0]}]},
+                        "gravity_m_s2": 0.0}, wet=False)
+    run = Simulation(sc, FloeSet.from_arrays([1.0], [0.25], 920.0, [[8.7, 0.0, 0.0]], v=[[2.0, 0.0, 0.0]]), threads=1)
+    run.step(int(0.03 / run.dt))  # it touches the wall after 0.025 s
+    assert run.wall_contacts and np.abs(run.wall_load_sum).max() > 0  # mid-contact, mid-interval
+    save_checkpoint(run, tmp_path / "c.npz", {})
+    resumed, _ = load_checkpoint(tmp_path / "c.npz", threads=1)
+    run.step(30)
+    resumed.step(30)
+    assert np.array_equal(resumed.take_wall_interval(), run.take_wall_interval())

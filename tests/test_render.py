@@ -285,13 +285,19 @@ def test_ilss_render_writes_images_of_a_results_file_without_display(results, tm
 
 
 def test_ilss_render_takes_the_colour_range_map_and_background(results, tmp_path):
-    run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path), "--size", "240x136", "--background",
-                    "#ffffff", "--range", "0,1000", "--colour-map", "viridis")
-    assert run.returncode == 0, run.stderr
-    img = iio.imread(tmp_path / "frame_00001.png")
-    assert (img[2, 120, :3] == 255).all()  # the top edge: background
-    for bad, why in ((["--range", "2,1"], "LO must be below HI"), (["--colour-map", "nope"], "matplotlib colour map"),
-                     (["--background", "white"], "#RRGGBB")):
+    images = {}
+    for name, extra in (("plain", []), ("viridis", ["--colour-map", "viridis"]), ("range", ["--range", "0,1000"])):
+        run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / name), "--size", "240x136",
+                        "--background", "#ffffff", "--view", "top", *extra)
+        assert run.returncode == 0, run.stderr
+        images[name] = iio.imread(tmp_path / name / "frame_00001.png")[..., :3]
+    assert (images["plain"][2, 120] == 255).all()  # the top edge: the background asked for
+    floes = np.any(images["plain"] != 255, axis=2)  # the same pixels in each, coloured otherwise
+    assert floes.sum() > 100
+    assert np.abs(images["viridis"][floes].astype(int) - images["plain"][floes]).max() > 60
+    assert np.abs(images["range"][floes].astype(int) - images["plain"][floes]).max() > 60
+    for bad, why in ((["--range", "2,1"], "LO must be below HI"), (["--range", "0,inf"], "both finite"),
+                     (["--colour-map", "nope"], "matplotlib colour map"), (["--background", "white"], "#RRGGBB")):
         run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / "x"), *bad)
         assert run.returncode == 2 and why in run.stderr
 

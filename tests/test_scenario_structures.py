@@ -65,6 +65,12 @@ def test_a_mesh_in_millimetres_is_warned_of_and_the_empty_field_says_why(tmp_pat
     with pytest.warns(MeshWarning, match="spans 20000 m; if its coordinates are millimetres set shape.scale = 0.001"):
         with pytest.raises(ScenarioError, match="the structures overlap or enclose all [0-9]+ floes"):
             Simulation(scenario_from_dict(data), base_dir=tmp_path)
+    sparse = {"ice": {"concentration": 0.001, "region": {"x_min": 0.0, "x_max": 2.0, "y_min": 0.0, "y_max": 2.0}},
+              "structures": [{"name": "p", "shape": {"kind": "pile"}}]}
+    with warnings.catch_warnings():  # no floe drawn at all: said so, without numpy's warnings on an empty field
+        warnings.simplefilter("error")
+        with pytest.raises(ScenarioError, match="the ice field is empty: raise ice.concentration"):
+            Simulation(scenario_from_dict(sparse))
     data["structures"][0]["shape"]["scale"] = 0.001
     with warnings.catch_warnings():
         warnings.simplefilter("error", MeshWarning)

@@ -69,6 +69,13 @@ def test_cases_are_the_product_and_set_the_scenario_keys(tmp_path):
     assert sweep.base_dir == (tmp_path / "in").resolve()
     assert [c["scenario"]["ice"]["thickness_m"] for c in cases(sweep)] == [0.3, 0.4]
     assert cases(sweep)[0]["base_dir"] == str((tmp_path / "in").resolve())
+    # the short names for the ice's initial drift and the current set the x component of each, and only that
+    (tmp_path / "s3.toml").write_text('base = "in/ship.toml"\n[parameters]\ndrift_m_s = [0.1]\n'
+                                      'current_m_s = [0.4]\n')
+    (case,) = cases(load_sweep(tmp_path / "s3.toml"))
+    assert case["scenario"]["ice"]["drift_m_s"][0] == 0.1 and case["scenario"]["water"]["current_m_s"][0] == 0.4
+    assert case["scenario"]["water"]["current_m_s"][1:] == tiny_ship().get("water", {}).get("current_m_s",
+                                                                                           [0.0, 0.0, 0.0])[1:]
 
 
 def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):

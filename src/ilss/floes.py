@@ -198,7 +198,7 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
     n = len(R)
     z = ice.z_m
     if z is None:
-        if scenario.water.enabled:
+        if scenario.water.enabled and n:
             z = -floating_draft(float(np.median(R)), r, ice.density_kg_m3, scenario.water.density_kg_m3) + r
         else:
             z = r
@@ -213,6 +213,8 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
 
 def spatial_order(centres, diameters, x0, y0):
     """The order of floes by cell (rows of cells two median diameters wide): neighbours sit close in memory."""
+    if not len(diameters):
+        return np.zeros(0, dtype=np.int64)
     size = 2.0 * float(np.median(diameters))
     cx = np.floor((centres[:, 0] - x0) / size).astype(np.int64)
     cy = np.floor((centres[:, 1] - y0) / size).astype(np.int64)

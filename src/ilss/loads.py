@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from .results import written_count
 from .scenario import ScenarioError, parse_scenario
 from .structures import heading_vector, load_axis
 
@@ -117,31 +118,44 @@ def load_direction(ds: xr.Dataset, k: int, sc) -> tuple[np.ndarray, str]:
     return load_axis(heading, int(np.sign(travel[-1] - travel[0])) if np.ptp(travel) > 0 else 0, sc.ice_velocity_h())
 
 
-def panel_pressure_series(results, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray, float]:
-    """(time [s], pressure (time, panel) [Pa], window [s]): p = F_n / A of each panel, a moving mean over window_s.
+def pressure_window(ds, window_s: float | None = None) -> tuple[int, float, str]:
+    """(samples, seconds, why) of the panel pressure's moving window in a results Dataset: window_s (default the
+    scenario's loads.pressure_window_s) in whole series samples, at least one (the panel forces are stored as
+    interval means) and at most the samples written; why says how it differs from what was asked ('' if not).
+    A window_s given here that is shorter than one interval is refused (ValueError)."""
+    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
+    time = ds["time"].values[:written_count(ds["time"].values)]
+    interval = float(np.median(np.diff(time))) if len(time) > 1 else sc.output.series_interval_s
+    asked = sc.loads.pressure_window_s if window_s is None else float(window_s)
+    if window_s is not None and asked < interval * (1 - 1e-9):
+        raise ValueError(f"window_s = {asked:g} s is shorter than the samples' interval, {interval:g} s "
+                         "(output.series_interval_s): the panel forces are stored as means over it")
+    wanted = max(1, int(round(asked / interval)))
+    width = min(wanted, max(len(time), 1))
+    seconds = width * interval
+    why = ("" if abs(seconds - asked) <= 1e-9 * asked else
+           f"{asked:g} s in whole samples of {interval:g} s" if width == wanted else
+           f"{asked:g} s cut to the {len(time)} samples written")
+    return width, seconds, why
 
-    window_s defaults to the scenario's loads.pressure_window_s, rounded to whole samples; a default shorter than
-    one sample interval is widened to one (the panel forces are stored as interval means), and the window returned
-    says so; a window_s given here that is shorter is refused. The times are those at which each window ends.
-    """
+
+def panel_pressure_series(results, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray, float]:
+    """(time [s], pressure (time, panel) [Pa], window [s]): p = F_n / A of each panel, a moving mean over the window
+    of ``pressure_window`` (window_s, default loads.pressure_window_s, in whole samples, at least one). The times are
+    those at which each window ends; only the samples written count."""
     ds = open_results(results)
     if "panel_normal_force" not in ds:
         raise ScenarioError(f"{results if not isinstance(results, xr.Dataset) else 'the results'}: the run has no "
                             "structure, so no panel pressures")
-    time = ds["time"].values
-    interval = float(np.median(np.diff(time))) if len(time) > 1 else 1.0
-    if window_s is None:
-        window_s = parse_scenario(ds.attrs["scenario"], "results scenario").loads.pressure_window_s
-    elif window_s < 0.5 * interval:
-        raise ValueError(f"window_s = {window_s:g} s is shorter than the samples' interval, {interval:g} s "
-                         "(output.series_interval_s): the panel forces are stored as means over it")
-    p = ds["panel_normal_force"].values / ds["panel_area"].values[None, :]
-    if not len(p):
-        return time, p, float(window_s)
-    width = min(max(1, int(round(window_s / interval))), max(len(p), 1))  # at most the whole run
+    width, seconds, _ = pressure_window(ds, window_s)
+    n = written_count(ds["time"].values)
+    time = ds["time"].values[:n]
+    p = ds["panel_normal_force"].values[:n] / ds["panel_area"].values[None, :]
+    if not n:
+        return time, p, seconds
     kernel = np.ones(width) / width
     smooth = np.apply_along_axis(lambda s: np.convolve(s, kernel, mode="valid"), 0, p)
-    return time[width - 1:], smooth, width * interval
+    return time[width - 1:], smooth, seconds
 
 
 def panel_pressure(results, start_s: float = 0.0, window_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:

@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from . import __version__
-from .loads import ice_resistance, load_direction, panel_pressure, panel_pressure_series, steady_start
+from .loads import ice_resistance, load_direction, panel_pressure, pressure_window, steady_start
 from .scenario import parse_scenario
 
 _CSS = """
@@ -284,10 +284,8 @@ def _pressure_section(ds, names, starts) -> str:
         axes[1, 0].set_ylabel("z [m]")
         fig.suptitle(f"{name}: panel pressure from {_num(start)} s (mesh at t = 0)")
         body += f"<h3>{_e(name)}</h3>" + _png(fig)
-    window = panel_pressure_series(ds)[2]
-    asked = parse_scenario(ds.attrs["scenario"], "results scenario").loads.pressure_window_s
-    why = ("" if abs(window - asked) <= 1e-9 * asked
-           else f" (loads.pressure_window_s = {_num(asked)} s in whole samples)")
+    _, window, why = pressure_window(ds)
+    why = f" (loads.pressure_window_s = {why})" if why else ""
     body += (f'<p class="note">pressure p = F_n / A of each panel, averaged over {_num(window)} s{why}; '
              "mean and peak over the steady window; projections of all panels (both sides overlaid), the "
              "highest pressures drawn on top</p>")

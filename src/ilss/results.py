@@ -295,11 +295,12 @@ class ResultsFile:
         self.frames += 1
         f.flush()
 
-    def write_sample(self, sim, loads=None) -> None:
+    def write_sample(self, sim, loads=None, walls=None) -> None:
         """Append one time-series sample (energies, contacts, wall forces, structure loads).
 
         loads = (mean load (B, 7), mean panel force (T,), peak force (B, 3), peak load along the load axis (B,)) over
-        the interval (StructureSet.take_interval).
+        the interval (StructureSet.take_interval); walls = the mean force on each wall (W, 3) over it
+        (Simulation.take_wall_interval).
         """
         f = self._f
         k = self.samples
@@ -312,8 +313,8 @@ class ResultsFile:
         f["wall_contacts"][k] = sim.wall_contacts
         f["max_overlap_fraction"][k] = sim.max_overlap_fraction
         f["deep_contacts"][k] = sim.deep_contacts
-        if sim.n_walls:
-            f["wall_force"][k] = sim.take_wall_interval()
+        if walls is not None:
+            f["wall_force"][k] = walls
         f["submerged_volume"][k] = float(np.sum(sim.vsub))
         if sim.bonds is not None:
             f["broken_bonds"][k] = sim.bonds.broken_total

@@ -766,16 +766,32 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
 
 
 def _named_key(loc: tuple, msg: str) -> tuple:
-    """``loc`` extended by the dotted key that a cross-key check's message begins with (e.g. a section's
+    """``loc`` (a table) extended by the dotted key that a cross-key check's message begins with (e.g. a section's
     'level.element_diameter_m must be ...'), where that key is a field there; else ``loc`` itself."""
-    m = re.match(r"([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*)\b", msg)
-    if m is None:
+    m = re.match(r"([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*)(?=\s|=|$)", msg)
+    if m is None or not _is_table(loc):
         return loc
     path = tuple(m.group(1).split("."))
     for k, part in enumerate(path):
         if part not in _allowed_keys(loc + path[:k]):
             return loc
     return loc + path
+
+
+def _is_table(loc: tuple) -> bool:
+    """Whether the error location ``loc`` is a table (a model), not a value."""
+    models: list[type[BaseModel]] = [Scenario]
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        owner = next((m for m in models if part in m.model_fields), None)
+        if owner is None:  # a union's tag: the branch whose kind it is
+            models = [m for m in models if "kind" in m.model_fields and m.model_fields["kind"].default == part]
+        else:
+            models = _models(owner.model_fields[part].annotation)
+        if not models:
+            return False
+    return True
 
 
 def _models_at(loc: tuple) -> list[type[BaseModel]]:

@@ -85,7 +85,7 @@ class Simulation:
         self.removed = 0
         if floes is None:
             floes, self.concentration = generate_ice_field(sc)
-            if bodies:
+            if bodies and floes.n:
                 floes, self.removed = clear_of_structures(floes, bodies)
         else:
             self.concentration = float("nan")
@@ -404,7 +404,8 @@ class Simulation:
                                 self.wall_p, self.wall_n, self.wall_mu, c.structure_stiffness_factor,
                                 c.tangential_ratio, self.zeta_wall, dt, self.wall_hist, self.force, self.torque,
                                 self.wall_force, self.wall_stats)
-            self.wall_load_sum += self.wall_loads()
+            touching = self.wall_stats[:, 0] > 0  # the others' wall_force is zero
+            self.wall_load_sum += self.wall_force[touching].sum(axis=0)
             self.wall_steps_summed += 1
         if self.structures.n:
             self._structure_forces(dt)
@@ -718,7 +719,7 @@ class ResultsReporter:
     def report(self, sim: Simulation) -> None:
         if sim.step_count % self.series_every == 0:
             loads = sim.structures.take_interval() if sim.structures.n else None
-            self.file.write_sample(sim, loads)
+            self.file.write_sample(sim, loads, sim.take_wall_interval() if sim.n_walls else None)
             for k, csv in enumerate(self.csv):
                 csv.write(sim.time, loads[0][k])
             sim.reset_overlap()  # the next sample reports the largest overlap of its own interval

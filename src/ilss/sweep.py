@@ -421,6 +421,9 @@ def run_case(case: dict, outdir) -> dict:
 
 #: statistics of each load component (interval means over the steady window) that a sweep collects
 COMPONENT_STATS = ("mean", "std", "min", "max")
+#: the variables of ``summarize``, in sweep.nc whether or not a case completed
+SUMMARY_KEYS = tuple(f"resistance_{k}" for k in ("mean", "std", "peak", "p95", "p99", "peak_frequency_Hz")) + tuple(
+    f"{q}_{k}" for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz") for k in COMPONENT_STATS)
 
 
 def summarize(path) -> dict[str, dict[str, float]]:
@@ -573,7 +576,7 @@ def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.
             for key, value in summary.get(sname, {}).items():
                 arr = stats.setdefault(key, np.full(shape + (nstruct,), np.nan))
                 arr[idx + (k,)] = value
-    for key in ("resistance_mean", "resistance_std", "resistance_peak"):
+    for key in SUMMARY_KEYS:
         stats.setdefault(key, np.full(shape + (nstruct,), np.nan))
     dims = tuple(names)
     data = {}

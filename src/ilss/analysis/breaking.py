@@ -192,6 +192,6 @@ def breaking_summary(b: IceBreaking) -> str:
 def _ice_velocity(sc) -> tuple[float, float]:
     """The ice's horizontal velocity for the advance [m/s]: a sheet with held edges moves as they do
     (ice.drift_m_s); other ice as Scenario.ice_velocity_h."""
-    if sc.ice.field != "floes" and sc.ice.level.fixed_edges:
+    if sc.ice.field == "level" and sc.ice.level.fixed_edges:  # bonded_floes hold no edges
         return float(sc.ice.drift_m_s[0]), float(sc.ice.drift_m_s[1])
     return sc.ice_velocity_h()

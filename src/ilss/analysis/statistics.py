@@ -31,7 +31,7 @@ class SignalStats:
     p95: float
     p99: float
     peaks: int  # number of peaks: local maxima above mean + 1 std, at least min_separation_s apart
-    peak_frequency_Hz: float  # frequency of the largest Welch PSD value above 0 Hz (nan if too short)
+    peak_frequency_Hz: float  # frequency of the largest Welch PSD value above 0 Hz (nan if too short or constant)
     samples: int
     start_s: float  # time of the first sample in the window (nan if empty)
     end_s: float  # time of the last sample in the window (nan if empty)

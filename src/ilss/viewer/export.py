@@ -46,10 +46,15 @@ def _scene(animation: Animation, size: tuple[int, int], settings: ViewSettings |
 
 
 def _frame_at(animation: Animation, t: float) -> int:
-    """The frame nearest time t; ValueError for a t more than half a frame interval outside the frames' times."""
+    """The frame nearest time t; ValueError for a t more than half the first (last) frame interval before the first
+    (after the last) frame."""
     times = animation.times
-    half = 0.5 * float(np.median(np.diff(times))) if len(times) > 1 else 0.0
-    if not times[0] - half <= t <= times[-1] + half:
+    if not len(times):
+        raise ValueError("the animation has no frames")
+    slack = 1e-9 * max(1.0, abs(float(t)))
+    before = 0.5 * float(times[1] - times[0]) if len(times) > 1 else 0.0
+    after = 0.5 * float(times[-1] - times[-2]) if len(times) > 1 else 0.0
+    if not times[0] - before - slack <= t <= times[-1] + after + slack:
         raise ValueError(f"time {t:g} is outside the frames' times, {times[0]:g} to {times[-1]:g} "
                          f"({len(times)} frames)")
     return animation.nearest_frame(t)

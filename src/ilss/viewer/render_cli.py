@@ -10,6 +10,7 @@ This module imports no VTK until the command runs, so ``ilss --help`` works with
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -40,15 +41,15 @@ def _range(text: str) -> tuple[float, float]:
     except ValueError:
         raise argparse.ArgumentTypeError(f"range {text!r}: expected LO,HI in the colour quantity's unit, e.g. "
                                          "0,2") from None
-    if not lo < hi:
-        raise argparse.ArgumentTypeError(f"range {text!r}: LO must be below HI")
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise argparse.ArgumentTypeError(f"range {text!r}: LO must be below HI, both finite")
     return lo, hi
 
 
 def _colour(text: str) -> tuple[float, float, float]:
     value = text.strip().lstrip("#")
     if len(value) != 6 or any(c not in "0123456789abcdefABCDEF" for c in value):
-        raise argparse.ArgumentTypeError(f"colour {text!r}: expected #RRGGBB, e.g. #1c2130")
+        raise argparse.ArgumentTypeError(f"colour {text!r}: expected #RRGGBB, e.g. #ffffff")
     return tuple(int(value[k:k + 2], 16) / 255.0 for k in (0, 2, 4))
 
 
