@@ -268,8 +268,8 @@ def test_a_sweep_whose_cases_fail_exits_non_zero(tmp_path, capsys):
 
 
 def test_a_replaced_run_leaves_no_load_series_of_its_own_behind(tmp_path, capsys):
-    """run --overwrite (or a demo replacing a demo) removes the replaced run's loads_*.csv; a run without structures
-    has no panel pressures, and says so."""
+    """run --overwrite (or a demo replacing a demo) removes the replaced run's loads_*.csv and its report; a run
+    without structures has no panel pressures, and says so."""
     from ilss.loads import panel_pressure
     from ilss.scenario import ScenarioError
 
@@ -277,8 +277,9 @@ def test_a_replaced_run_leaves_no_load_series_of_its_own_behind(tmp_path, capsys
     out = tmp_path / "out"
     assert main(["run", str(examples / "barge_in_broken_ice.toml"), "-o", str(out), "-q"]) == 0
     assert (out / "loads_barge.csv").exists()
+    assert main(["report", str(out / "results.nc")]) == 0 and (out / "report_statistics.csv").exists()
     assert main(["run", str(examples / "floe_in_current.toml"), "-o", str(out), "-q", "--overwrite"]) == 0
-    assert not list(out.glob("loads_*.csv"))
+    assert not list(out.glob("loads_*.csv")) and not list(out.glob("report*"))  # nor its report
     with pytest.raises(ScenarioError, match="no structure, so no panel pressures"):
         panel_pressure(out / "results.nc")
 

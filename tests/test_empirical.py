@@ -380,6 +380,22 @@ def test_hull_parameters_of_a_box_and_of_a_mesh_off_the_waterline():
         hull_parameters(box((-10.0, -2.0, 1.0), (10.0, 2.0, 3.0)))
 
 
+def test_a_barge_with_a_wedge_bow_has_its_bow_and_parallel_body_within_its_length():
+    """A barge 50 m at full breadth (12 m) ahead of its transom, then a wedge bow 10 m long: L_bow = 10 m (2 %),
+    L_par = 50 m (2 %), and L_bow + L_par <= L, so Riska's formula takes them (it refused 3 cm too much)."""
+    import trimesh
+
+    corners = [(x, y, z) for x in (0.0, 50.0) for y in (-6.0, 6.0) for z in (-4.0, 2.0)]
+    corners += [(60.0, 0.0, -4.0), (60.0, 0.0, 2.0)]
+    hull = trimesh.convex.convex_hull(np.array(corners))
+    from ilss.mesh import TriMesh
+    p = hull_parameters(TriMesh(np.asarray(hull.vertices), np.asarray(hull.faces), "barge"))
+    assert p.bow_length_m == pytest.approx(10.0, rel=0.02) and p.parallel_length_m == pytest.approx(50.0, rel=0.02)
+    assert p.bow_length_m + p.parallel_length_m <= p.length_m
+    riska(length_m=p.length_m, beam_m=p.beam_m, draught_m=p.draught_m, bow_length_m=p.bow_length_m,
+          parallel_length_m=p.parallel_length_m)
+
+
 # --- scenario glue ----------------------------------------------------------------------------------------------
 def _scenario(structures, **ice):
     data = small_ship()

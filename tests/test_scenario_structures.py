@@ -116,3 +116,51 @@ def test_structure_beyond_a_periodic_boundary_is_refused():
                              "structures": [{"name": "pile", "shape": {"kind": "pile"}}]})
     with pytest.raises(ScenarioError, match="periodic"):
         Simulation(sc)
+
+
+def test_a_motion_out_of_a_periodic_box_is_warned_of_and_a_side_passed_at_the_start_is_not():
+    from ilss.structures import MotionWarning, leaves_domain
+
+    def body(domain, position, heading):
+        sc = scenario_from_dict({"domain": {"x_min": -40.0, "x_max": 40.0, "y_min": -20.0, "y_max": 20.0, **domain},
+                                 "time": {"duration_s": 20.0},
+                                 "structures": [{"name": "p", "shape": {"kind": "pile", "diameter_m": 2.0},
+                                                 "position_m": position, "heading_deg": heading,
+                                                 "motion": {"kind": "constant", "speed_m_s": 1.0}}]})
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", MotionWarning)
+            return build_bodies(sc)[0], sc
+
+    # along +y at 1 m/s from y = 0: its side (radius 1 m) reaches y_max = 20 m at t = 19 s; periodic: the run stops
+    text = leaves_domain(*body({"periodic_y": True}, [0.0, 0.0, 0.0], 90.0))
+    assert "past domain.y_max = 20 m at t = 19" in text and "the run will stop there" in text
+    assert "past domain.y_max = 20 m at t = 19" in leaves_domain(*body({"periodic_y": False}, [0.0, 0.0, 0.0], 90.0))
+    # a pile that starts past x_min and moves away from it (+x, 20 m in the run) is not warned of, unless the box is
+    # periodic there (the run is refused at its start)
+    assert leaves_domain(*body({"periodic_x": False}, [-40.5, 0.0, 0.0], 0.0)) is None
+    assert "past domain.x_min = -40 m at the start" in leaves_domain(*body({"periodic_x": True}, [-40.5, 0, 0], 0.0))
+
+
+def test_a_ship_mesh_with_its_bow_at_minus_x_or_exported_y_up_is_warned_of(tmp_path):
+    """A barge 60 x 12 x 6 m with a wedge bow: as it should be, no hint; bow at -x, or y up, one hint each."""
+    import trimesh
+
+    from ilss.mesh import TriMesh
+    from ilss.structures import orientation_hints
+
+    corners = [(x, y, z) for x in (-30.0, 20.0) for y in (-6.0, 6.0) for z in (-4.0, 2.0)]
+    corners += [(30.0, 0.0, -4.0), (30.0, 0.0, 2.0)]
+    hull = trimesh.convex.convex_hull(np.array(corners))
+    v, tri = np.asarray(hull.vertices), np.asarray(hull.faces)
+    assert orientation_hints(TriMesh(v, tri, "barge"), 0.0) == []
+    (reversed_,) = orientation_hints(TriMesh(v * [-1.0, 1.0, 1.0], tri[:, ::-1], "barge"), 0.0)
+    assert "fuller near +x (half breadth 6 m) than near -x" in reversed_ and "add 180 to heading_deg" in reversed_
+    y_up = TriMesh(v[:, [0, 2, 1]] + [0.0, 0.0, 0.0], tri[:, ::-1], "barge")  # y <-> z: 6 m wide, 12 m tall
+    assert any("taller (z: 12 m) than wide (y: 6 m)" in h for h in orientation_hints(y_up, 0.0))
+    # and through build_bodies, for a moving ship from a file
+    write_ilss_hull(TriMesh(v * [-1.0, 1.0, 1.0], tri[:, ::-1], "barge"), tmp_path / "aft.txt")
+    data = {"domain": {"x_min": -50.0, "x_max": 100.0, "y_min": -20.0, "y_max": 20.0},
+            "structures": [{"name": "b", "shape": {"kind": "file", "path": "aft.txt"},
+                            "motion": {"kind": "constant", "speed_m_s": 1.0}}]}
+    with pytest.warns(MeshWarning, match="fuller near \\+x"):
+        build_bodies(scenario_from_dict(data), tmp_path)

@@ -96,6 +96,7 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert np.allclose(ds["Fx_std"].values, ds["resistance_std"].values, rtol=1e-6)
     assert ((ds["Fy_min"] <= ds["Fy_mean"]) & (ds["Fy_mean"] <= ds["Fy_max"])).all()
     assert ds["Mz_max"].attrs["units"] == "N m" and ds["Fz_std"].attrs["units"] == "N"
+    assert (ds["steady_start_s"].values == 0.5).all()  # the base's loads.steady_start_s
     assert np.isfinite(ds["Mz_max"].values).all() and (ds["Fz_std"].values > 0).all()
     # each entry is that case's own results file, run with that case's values
     case = next(c for c in cases(sweep) if c["values"] == {"speed_m_s": 1.0, "concentration": 0.3})

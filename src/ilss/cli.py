@@ -43,8 +43,9 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
                                 "to continue it from its last checkpoint")
         sim = Simulation(scenario, threads=threads, base_dir=base_dir)
         ckpt.unlink(missing_ok=True)  # only now: a scenario refused above leaves the old run resumable
-        for stale in outdir.glob("loads_*.csv"):  # the replaced run's load series (of its structures)
-            stale.unlink()
+        # the replaced run's load series (of its structures) and the report of its results, at its default names
+        for stale in (*outdir.glob("loads_*.csv"), outdir / "report.html", outdir / "report_statistics.csv"):
+            stale.unlink(missing_ok=True)
         results = ResultsReporter(sim, path)
         if demo:
             results.file.set_attrs(origin=command)  # so that another demo may replace it
@@ -148,13 +149,16 @@ def _print_resistance(con, path: Path) -> None:
         return
     table = Table(title="Ice load over the steady window (ships: resistance, against the heading; "
                         "fixed structures: along the ice drift)")
-    for col in ("structure", "load", "window [s]", "mean [kN]", "std [kN]", "peak [kN]", "window chosen"):
+    for col in ("structure", "load", "window [s]", "mean [kN]", "std [kN]", "largest interval mean [kN]",
+                "largest in a step [kN]", "window chosen"):
         table.add_column(escape(col))  # "[kN]" is not Rich markup
     for r in rows:
         table.add_row(r.structure, "drift push" if r.along == "drift" else "resistance",
                       f"{r.start_s:.1f}-{r.end_s:.1f}", f"{r.mean_N / 1e3:.2f}", f"{r.std_N / 1e3:.2f}",
-                      f"{r.peak_N / 1e3:.2f}", r.window)
+                      f"{r.largest_mean_N / 1e3:.2f}", f"{r.peak_N / 1e3:.2f}", r.window)
     con.print(table)
+    con.print("(the largest in a step includes the contact model's impact force, which its stiffness sets: "
+              "docs/physics.md §11.4)")
     con.print(f"load time series: {', '.join(str(path.parent / f'loads_{r.structure}.csv') for r in rows)}")
 
 
@@ -212,7 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--overwrite", action="store_true", help="replace an existing results file")
     r.add_argument("--resume", action="store_true",
                    help="continue the run in the output folder from its last checkpoint")
-    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.add_argument("-q", "--quiet", action="store_true",
+                   help="no progress bar and no summary (the results and load series are written as always)")
     r.add_argument("--view", action="store_true", help="show the run in the viewer window while it computes")
     d = sub.add_parser("demo", help="run a built-in scenario (default: 'default')")
     d.add_argument("name", nargs="?", default="default", help="built-in scenario name")
@@ -222,7 +227,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="replace the results of a run that is not a demo (a demo's are replaced anyway)")
     d.add_argument("--list", action="store_true", help="list the built-in scenarios")
     d.add_argument("--resume", action="store_true", help="continue the demo in the output folder from its checkpoint")
-    d.add_argument("-q", "--quiet", action="store_true")
+    d.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
     d.add_argument("--view", action="store_true", help="show the run in the viewer window while it computes")
     vw = sub.add_parser("view", help="open a results file or 3DA ANIMATION file in the viewer window")
     vw.add_argument("file", help="results file (results.nc) or 3DA ANIMATION file")
@@ -423,7 +428,8 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     rows = summary_rows(results, start)
     if rows:
         _write_rows(csv_path, rows)
-        table = Table(title="Loads over the steady window (forces in N, moments in N m; interval means)")
+        table = Table(title="Loads over the steady window (forces in N, moments in N m about the reference point; "
+                            "world axes; interval means)")
         cols = [c for c in rows[0] if c not in ("start_s", "end_s", "samples")]
         for col in cols:
             table.add_column(col)

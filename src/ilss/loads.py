@@ -30,7 +30,8 @@ class Resistance:
     end_s: float
     mean_N: float
     std_N: float
-    peak_N: float
+    peak_N: float  # the largest load of any time step (a contact's impact force included: docs/physics.md §11.4)
+    largest_mean_N: float  # the largest interval mean (output.series_interval_s)
     samples: int
     window: str  # how the window was chosen
     along: str  # the direction of the statistics (structures.load_axis): "-heading" or "heading" (resistance), "drift"
@@ -101,10 +102,11 @@ def ice_resistance(results, start_s: float | None = None) -> list[Resistance]:
             along_peaks = ds["structure_force_peak_along"].values[sel, k]
             peaks = np.where(np.isnan(along_peaks), peaks, along_peaks)
         if not sel.any():
-            out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, 0, how, along))
+            out.append(Resistance(name, start, float(time[-1]), np.nan, np.nan, np.nan, np.nan, 0, how, along))
             continue
         out.append(Resistance(name, start, float(time[-1]), float(resist.mean()), float(resist.std()),
-                              float(max(peaks.max(), resist.max())), int(sel.sum()), how, along))
+                              float(max(peaks.max(), resist.max())), float(resist.max()), int(sel.sum()), how,
+                              along))
     return out
 
 

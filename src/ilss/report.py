@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import html
-import importlib.util
 import io
 import math
 from pathlib import Path
@@ -197,10 +196,12 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
     header = ["structure", "quantity", "mean", "std", "min", "max", "p95", "p99", "largest in a time step", "peaks",
               "peak frequency [Hz]", "window [s]", "samples"]
     note = ('<p class="note">over the steady window, of the time series samples, each the mean load over its '
-            "interval (output.series_interval_s), so a negative component's extreme is its min; the largest "
-            "resistance within a single time step is higher (its column; the peak of ilss run's table); "
-            "resistance = the ice load along minus the heading (moving structure) or along the ice drift (fixed "
-            "structure)</p>")
+            "interval (output.series_interval_s), so a negative component's extreme is its min; forces and moments "
+            "in the world's axes, moments about the structure's reference point; the largest resistance within a "
+            "single time step is higher (its column; as in ilss run's table) and includes the contact model's "
+            "impact force (docs/physics.md §11.4); peaks: local maxima above mean + 1 std at least 0.5 s apart; "
+            "peak frequency: of the largest Welch spectral density; resistance = the ice load along minus the "
+            "heading (moving structure) or along the ice drift (fixed structure)</p>")
     return _section("statistics", "Load statistics", _table(header, out, left=2) + note)
 
 
@@ -362,19 +363,14 @@ def _breaking_section(ds, starts) -> str:
 
 
 def _formulas_section(ds, sc) -> str:
-    if importlib.util.find_spec("ilss.empirical") is None:
-        return _section("formulas", "Design formulas",
-                        '<p class="note">design formulas: not available in this version</p>')
-    import ilss.empirical as empirical
+    from .empirical.estimates import broken_ice_note, report_estimates
 
-    estimates = getattr(empirical, "report_estimates", None)
-    if estimates is None:
-        return _section("formulas", "Design formulas",
-                        '<p class="note">design formulas: ilss.empirical has no report_estimates()</p>')
     rows = [[_e(r.get("structure", "")), _e(r.get("method", "")), _num(r.get("value_N"), 1e3),
-             _num(r.get("dem_N"), 1e3)] for r in estimates(ds, sc)]
+             _num(r.get("dem_N"), 1e3)] for r in report_estimates(ds, sc)]
+    note = broken_ice_note(sc)
     return _section("formulas", "Design formulas",
-                    _table(["structure", "method", "estimate [kN]", "DEM [kN]"], rows, left=2))
+                    _table(["structure", "method", "estimate [kN]", "DEM [kN]"], rows, left=2)
+                    + (f'<p class="note">{_e(note)}</p>' if note else ""))
 
 
 def _run_section(ds) -> str:

@@ -33,7 +33,7 @@ MAX_PLAUSIBLE_SPAN_M = 2000.0
 
 
 class MotionWarning(ScenarioWarning):
-    """A structure's prescribed motion takes it out of a non-periodic side of the domain within the run."""
+    """A structure's prescribed motion takes it out of the domain within the run (a periodic box: the run stops)."""
 
 
 def heading_vector(heading_deg: float) -> np.ndarray:
@@ -126,6 +126,7 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
             # a ship hull must be closed below the waterline; other shapes are closed by construction
             waterline = -st.position_m[2] if st.shape.kind in ("icebreaker", "file") else None
             fixed, notes = check_mesh(mesh, where, waterline_z=waterline)
+            notes = [note.removeprefix(f"{where}: ") for note in notes]  # named once, below
         except MeshError as err:
             text = str(err)
             raise ScenarioError(text if where in text else f"{where}: {text}") from None
@@ -143,6 +144,9 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
             warnings.warn(f"{where}: the mesh lies wholly above the waterline (its lowest point at z = {lowest:g} m), "
                           "so no ice below the surface reaches it; a hull file's z = 0 is its waterline: move it "
                           "down with position_m[2] = -draught", MeshWarning, stacklevel=2)
+        if st.shape.kind == "file" and st.motion.kind != "fixed":
+            for hint in orientation_hints(fixed, -st.position_m[2]):
+                warnings.warn(f"{where}: {hint}", MeshWarning, stacklevel=2)
         bodies.append(Body(st.name, fixed, np.array(st.position_m, float), st.heading_deg,
                            np.array(st.reference_point_m, float), st.motion, st.friction))
         leaving = leaves_domain(bodies[-1], scenario)
@@ -156,24 +160,63 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
     return bodies
 
 
+def orientation_hints(mesh: TriMesh, waterline_z: float) -> list[str]:
+    """Signs that a ship's mesh file is not in the body frame (x forward, z up): taller than wide (exported with y
+    up), or its waterline fuller 5 % of the length from the +x end than from the -x end (the bow at -x)."""
+    from .empirical.hull import half_width, hull_section
+
+    out = []
+    ext = np.ptp(mesh.vertices, axis=0)
+    if ext[2] > 1.5 * ext[1]:
+        out.append(f"the mesh is taller (z: {ext[2]:.4g} m) than wide (y: {ext[1]:.4g} m), unlike a ship: if it was "
+                   "exported with y up, turn it so that z is up")
+    wl = hull_section(mesh.vertices, mesh.triangles, waterline_z)
+    if len(wl):
+        x = wl[:, :, 0]
+        lo, hi = float(x.min()), float(x.max())
+        aft, ahead = half_width(wl, np.array([lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo)]))
+        if aft < 0.5 * ahead:
+            out.append(f"its waterline is fuller near +x (half breadth {ahead:.3g} m) than near -x ({aft:.3g} m): a "
+                       "ship's bow points to +x in the body frame (along its heading); if its bow is at -x, turn the "
+                       "mesh or add 180 to heading_deg")
+    return out
+
+
 def leaves_domain(body: Body, scenario: Scenario, samples: int = 200) -> str | None:
-    """When a body of prescribed motion (constant, or a speed table) first reaches past a non-periodic side of the
-    domain within the run, as a sentence naming the side and the keys to change; None if it stays inside."""
+    """When a body of prescribed motion (constant, or a speed table) first reaches past a side of the domain within
+    the run, as a sentence naming the side and the keys to change; None if it stays inside. A side it is past at
+    the start already is left alone, unless the axis is periodic: a structure must stay inside a periodic box, and
+    the run stops when it does not (Simulation._check_inside_periodic)."""
     m, d = body.motion, scenario.domain
     if m.kind not in ("constant", "series"):
         return None
     lo, hi = body.placed().bounds
     duration = scenario.time.duration_s
+
+    def past(t: float, a: int) -> tuple[bool, bool]:
+        shift = (m.speed_m_s * t if m.kind == "constant" else table_distance(m, 0.0, t)) * body.direction[a]
+        axis = "xy"[a]
+        return lo[a] + shift < getattr(d, f"{axis}_min"), hi[a] + shift > getattr(d, f"{axis}_max")
+
+    start = [past(0.0, a) for a in range(2)]
+    for a, axis in enumerate("xy"):
+        for side, before in zip(("min", "max"), start[a]):
+            if before and getattr(d, f"periodic_{axis}"):
+                return (f"it reaches past domain.{axis}_{side} = {getattr(d, f'{axis}_{side}'):g} m at the start, and "
+                        f"a structure must stay inside a periodic box: move it (position_m), enlarge the domain or "
+                        f"set domain.periodic_{axis} = false")
     for t in np.linspace(0.0, duration, samples + 1)[1:]:
-        shift = (m.speed_m_s * t if m.kind == "constant" else table_distance(m, 0.0, t)) * body.direction
         for a, axis in enumerate("xy"):
-            if getattr(d, f"periodic_{axis}"):
-                continue
-            for side, past in (("min", lo[a] + shift[a] < getattr(d, f"{axis}_min")),
-                               ("max", hi[a] + shift[a] > getattr(d, f"{axis}_max"))):
-                if past:
-                    return (f"its motion takes it past domain.{axis}_{side} = {getattr(d, f'{axis}_{side}'):g} m at "
-                            f"t = {t:.3g} s of the {duration:g} s run: shorten time.duration_s or enlarge the domain")
+            periodic = getattr(d, f"periodic_{axis}")
+            for side, now, before in zip(("min", "max"), past(t, a), start[a]):
+                if now and (periodic or not before):
+                    where = f"domain.{axis}_{side} = {getattr(d, f'{axis}_{side}'):g} m"
+                    if periodic:
+                        return (f"its motion takes it past {where} at t = {t:.3g} s of the {duration:g} s run, and "
+                                f"a structure must stay inside a periodic box: the run will stop there; enlarge the "
+                                f"domain, shorten time.duration_s or set domain.periodic_{axis} = false")
+                    return (f"its motion takes it past {where} at t = {t:.3g} s of the {duration:g} s run: shorten "
+                            "time.duration_s or enlarge the domain")
     return None
 
 

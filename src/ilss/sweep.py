@@ -422,15 +422,16 @@ def run_case(case: dict, outdir) -> dict:
 #: statistics of each load component (interval means over the steady window) that a sweep collects
 COMPONENT_STATS = ("mean", "std", "min", "max")
 #: the variables of ``summarize``, in sweep.nc whether or not a case completed
-SUMMARY_KEYS = tuple(f"resistance_{k}" for k in ("mean", "std", "peak", "p95", "p99", "peak_frequency_Hz")) + tuple(
+SUMMARY_KEYS = ("steady_start_s",) + tuple(
+    f"resistance_{k}" for k in ("mean", "std", "peak", "p95", "p99", "peak_frequency_Hz")) + tuple(
     f"{q}_{k}" for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz") for k in COMPONENT_STATS)
 
 
 def summarize(path) -> dict[str, dict[str, float]]:
-    """The loads of every structure in a results file, by the sweep's variable names [N, N m, Hz]:
-    resistance_{mean, std, peak} from loads.ice_resistance (peak: the largest of any time step),
-    resistance_{p95, p99, peak_frequency_Hz} and {Fx, Fy, Fz, Mx, My, Mz}_{mean, std, min, max} (of the interval
-    means) from analysis.statistics, all over the same steady window."""
+    """The loads of every structure in a results file, by the sweep's variable names [s, N, N m, Hz]: the steady
+    window's start steady_start_s, resistance_{mean, std, peak} from loads.ice_resistance (peak: the largest of any
+    time step), resistance_{p95, p99, peak_frequency_Hz} and {Fx, Fy, Fz, Mx, My, Mz}_{mean, std, min, max} (of the
+    interval means) from analysis.statistics, all over the same steady window."""
     from .analysis.statistics import structure_statistics
     from .loads import ice_resistance
 
@@ -440,8 +441,8 @@ def summarize(path) -> dict[str, dict[str, float]]:
         for r in ice_resistance(ds):
             per = stats[r.structure]
             s = per["resistance"]
-            row = {"resistance_mean": r.mean_N, "resistance_std": r.std_N, "resistance_peak": r.peak_N,
-                   "resistance_p95": s.p95, "resistance_p99": s.p99,
+            row = {"steady_start_s": r.start_s, "resistance_mean": r.mean_N, "resistance_std": r.std_N,
+                   "resistance_peak": r.peak_N, "resistance_p95": s.p95, "resistance_p99": s.p99,
                    "resistance_peak_frequency_Hz": s.peak_frequency_Hz}
             for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"):
                 row.update({f"{q}_{key}": getattr(per[q], key) for key in COMPONENT_STATS})
@@ -451,6 +452,9 @@ def summarize(path) -> dict[str, dict[str, float]]:
 
 def _attributes(name: str) -> dict[str, str]:
     """Units and description of a sweep variable named by ``summarize``."""
+    if name == "steady_start_s":
+        return {"units": "s", "long_name": "start of the case's steady window (loads.steady_start: the statistics "
+                                           "run from it to the end)"}
     quantity, key = name.split("_", 1)
     if quantity == "resistance":
         what = "ice resistance (the load along the load axis)"

@@ -249,6 +249,14 @@ def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
 
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
+def broken_ice_note(scenario: Scenario) -> str:
+    """Why the formulas do not apply to a field of broken ice ('' for level ice)."""
+    if scenario.ice.field != "floes":
+        return ""
+    return (f"the formulas are for level ice; this scenario's ice is broken (floes at concentration "
+            f"{scenario.ice.concentration:g}), so its DEM loads are expected to be lower")
+
+
 def print_formulas(scenario: Scenario, console, base_dir: Path | None = None) -> None:
     """ilss formulas: a table per structure of the design-formula loads, their parts and the inputs used."""
     from ..structures import build_bodies
@@ -258,9 +266,9 @@ def print_formulas(scenario: Scenario, console, base_dir: Path | None = None) ->
     if not results:
         console.print("the scenario has no structures: no design formula applies")
         return
-    if scenario.ice.field == "floes":
-        console.print(f"note: the formulas are for level ice; this scenario's ice is broken (floes at concentration "
-                      f"{scenario.ice.concentration:g}), so its DEM loads are expected to be lower")
+    note = broken_ice_note(scenario)
+    if note:
+        console.print(f"note: {note}")
     for s in results:
         console.print(_table(s))
 

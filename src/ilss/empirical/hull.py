@@ -75,7 +75,8 @@ def hull_parameters(mesh: TriMesh, heading_deg: float = 0.0) -> HullParameters:
     if not full.any():
         raise ValueError(f"{mesh.name}: no part of the waterline reaches the full beam")
     bow = x_fp - float(xs[full].max())
-    parallel = float(full.sum()) * (x_fp - x_aft) / (_SAMPLES - 1)
+    # the samples at full breadth span (count - 1) spacings; at most the length aft of the bow
+    parallel = min(float(full.sum() - 1) * (x_fp - x_aft) / (_SAMPLES - 1), x_fp - x_aft - bow)
     x_mid = np.array([x_fp - 0.5 * bow])
     flare = math.degrees(math.atan(float(half_width(hull_section(v, tri, dz), x_mid)[0]
                                          - half_width(hull_section(v, tri, -dz), x_mid)[0]) / (2 * dz)))

@@ -62,7 +62,8 @@ def lindqvist_resistance(*, length_m: float, beam_m: float, draught_m: float, st
     lift = 1 - mu * math.sin(phi) / math.cos(psi)
     if lift <= 0:
         raise ValueError(f"friction = {mu:g} is not allowed with stem_angle_deg = {stem_angle_deg:g}: the crushing "
-                         f"term needs friction < cos(psi)/sin(phi) = {math.cos(psi) / math.sin(phi):.3g}")
+                         f"term needs friction < cos(psi)/sin(phi) = {math.cos(psi) / math.sin(phi):.3g}; the method "
+                         "is for bows raked to break the ice by bending (a stem near 90 deg crushes it)")
     crushing = 0.5 * sigma * h**2 * (math.tan(phi) + mu * math.cos(phi) / math.cos(psi)) / lift
     bending = (27 / 64 * sigma * B * h**1.5 / math.sqrt(E / (12 * (1 - nu**2) * g * rho_w))
                * (math.tan(psi) + mu * math.cos(phi) / (math.sin(alpha) * math.cos(psi))) * (1 + 1 / math.cos(psi)))
