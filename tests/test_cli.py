@@ -264,7 +264,9 @@ def test_a_sweep_whose_cases_fail_exits_non_zero(tmp_path, capsys):
     sweep.write_text('[base]\n[[base.structures]]\nname = "ship"\nshape = { kind = "file", path = "none.stl" }\n'
                      '[parameters]\nseed = [1]\n[run]\nduration_s = 0.1\n')
     assert main(["sweep", str(sweep), "-o", str(tmp_path / "out"), "--workers", "1"]) == 1
-    assert "1 of 1 cases failed" in capsys.readouterr().err and (tmp_path / "out" / "sweep.nc").is_file()
+    out = capsys.readouterr()
+    assert "1 of 1 cases failed" in out.err and (tmp_path / "out" / "sweep.nc").is_file()
+    assert "Ice resistance of each case" in out.out and "│ 1    │ failed │ nan" in out.out  # its row in the table
 
 
 def test_a_replaced_run_leaves_no_load_series_of_its_own_behind(tmp_path, capsys):

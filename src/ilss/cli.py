@@ -327,6 +327,7 @@ def _command(args) -> int:
             out = Path(args.output)
             ds = run_sweep(load_sweep(args.sweep), out, scheduler=args.scheduler, workers=args.workers)
             plots = plot_sweep(ds, out)
+            _print_sweep(ds)
             print(f"wrote {out / 'sweep.nc'} and {', '.join(str(p) for p in plots)}")
             failed = int((ds["status"].values == "failed").sum())
             if failed:
@@ -451,6 +452,24 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
+
+
+def _print_sweep(ds) -> None:
+    """Each case's resistance (mean, std, largest step load [kN]) and the start of its steady window, as a table."""
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.table import Table
+
+    names = ["steady_start_s", "resistance_mean", "resistance_std", "resistance_peak"]
+    frame = ds[names].assign(status=ds["status"].broadcast_like(ds["resistance_mean"])).to_dataframe()
+    table = Table(title="Ice resistance of each case over its steady window")
+    for col in [*frame.index.names, "status", "window from [s]", "mean [kN]", "std [kN]", "largest in a step [kN]"]:
+        table.add_column(escape(str(col)))
+    for index, row in frame.iterrows():
+        keys = index if isinstance(index, tuple) else (index,)
+        table.add_row(*(str(k) for k in keys), str(row["status"]), f"{row['steady_start_s']:.3g}",
+                      *(f"{row[n] / 1e3:.3g}" for n in names[1:]))
+    Console(width=None if sys.stdout.isatty() else 160).print(table)
 
 
 def _breaking_line(results: Path, start: float | None) -> str:
