@@ -269,6 +269,16 @@ def test_a_sweep_whose_cases_fail_exits_non_zero(tmp_path, capsys):
     assert "Ice resistance of each case" in out.out and "│ 1    │ failed │ nan" in out.out  # its row in the table
 
 
+def test_the_sweep_table_of_a_sweep_without_parameters_has_the_base_as_its_one_row(capsys):
+    import xarray as xr
+
+    from ilss.cli import _print_sweep
+    names = ("steady_start_s", "resistance_mean", "resistance_std", "resistance_max", "resistance_peak")
+    ds = xr.Dataset({name: ((), value) for name, value in zip(names, (5.0, 2e4, 3e3, 4e4, 9e5))})
+    _print_sweep(ds.assign(status=((), "complete")))
+    assert "│ base │ complete │ 5.0 " in capsys.readouterr().out
+
+
 def test_a_replaced_run_leaves_no_load_series_of_its_own_behind(tmp_path, capsys):
     """run --overwrite (or a demo replacing a demo) removes the replaced run's loads_*.csv and its report; a run
     without structures has no panel pressures, and says so."""

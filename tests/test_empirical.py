@@ -88,7 +88,7 @@ def test_lindqvist_grows_with_thickness_speed_strength_and_friction():
 
 
 @pytest.mark.parametrize("key, value, text", [
-    ("stem_angle_deg", 95.0, "0 < stem_angle_deg < 90"),
+    ("stem_angle_deg", 95.0, "stem_angle_deg < 90"),
     ("entrance_angle_deg", 0.0, "0 < entrance_angle_deg < 90"),
     ("thickness_m", 0.0, "0 < thickness_m"),
     ("speed_m_s", -1.0, "0 <= speed_m_s"),
@@ -105,8 +105,10 @@ def test_lindqvist_refuses_bad_input(key, value, text):
 
 def test_lindqvist_refuses_friction_that_locks_the_stem():
     # 1 - mu sin(phi)/cos(psi) <= 0: phi = 80, alpha = 30 -> psi = 84.96 deg, limit cos psi / sin phi = 0.0893
-    with pytest.raises(ValueError, match="friction = 0.5 .* stem_angle_deg = 80"):
+    with pytest.raises(ValueError, match="friction = 0.5 .* stem_angle_deg = 80 and entrance_angle_deg = 30"):
         lindqvist(stem_angle_deg=80.0, friction=0.5)
+    with pytest.raises(ValueError, match="stem_angle_deg = 90: the method is for bows raked"):  # a barge's stem
+        lindqvist(stem_angle_deg=90.0)
 
 
 # --- Riska ------------------------------------------------------------------------------------------------------

@@ -130,6 +130,7 @@ def test_resistance_statistics_of_a_synthetic_signal(tmp_path):
     assert res.mean_N == pytest.approx(5e5, rel=1e-2)
     assert res.std_N == pytest.approx(1e5 / math.sqrt(2), rel=2e-2)
     assert res.peak_N == pytest.approx(1.2 * 6e5, rel=1e-3)
+    assert res.largest_mean_N == pytest.approx(6e5, rel=1e-3)  # the crest of the interval means
 
 
 def test_resistance_rises_with_concentration_thickness_and_speed(tmp_path):

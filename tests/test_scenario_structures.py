@@ -142,19 +142,22 @@ def test_a_motion_out_of_a_periodic_box_is_warned_of_and_a_side_passed_at_the_st
 
 
 def test_a_ship_mesh_with_its_bow_at_minus_x_or_exported_y_up_is_warned_of(tmp_path):
-    """A barge 60 x 12 x 6 m with a wedge bow: as it should be, no hint; bow at -x, or y up, one hint each."""
+    """A barge 60 x 12 x 6 m with a wedge bow 15 m long: as it should be, no hint; bow at -x, or y up, one hint
+    each; a pile towed through the ice (taller than wide, its waterline a circle) none."""
     import trimesh
 
     from ilss.mesh import TriMesh
     from ilss.structures import orientation_hints
 
-    corners = [(x, y, z) for x in (-30.0, 20.0) for y in (-6.0, 6.0) for z in (-4.0, 2.0)]
+    corners = [(x, y, z) for x in (-30.0, 15.0) for y in (-6.0, 6.0) for z in (-4.0, 2.0)]
     corners += [(30.0, 0.0, -4.0), (30.0, 0.0, 2.0)]
     hull = trimesh.convex.convex_hull(np.array(corners))
     v, tri = np.asarray(hull.vertices), np.asarray(hull.faces)
     assert orientation_hints(TriMesh(v, tri, "barge"), 0.0) == []
+    pile = trimesh.creation.cylinder(radius=1.0, height=20.0)
+    assert orientation_hints(TriMesh(np.asarray(pile.vertices), np.asarray(pile.faces), "pile"), 0.0) == []
     (reversed_,) = orientation_hints(TriMesh(v * [-1.0, 1.0, 1.0], tri[:, ::-1], "barge"), 0.0)
-    assert "fuller near +x (half breadth 6 m) than near -x" in reversed_ and "add 180 to heading_deg" in reversed_
+    assert "much fuller near +x (half breadth 6 m) than near -x (1.2 m)" in reversed_ and "180 deg about z" in reversed_
     y_up = TriMesh(v[:, [0, 2, 1]] + [0.0, 0.0, 0.0], tri[:, ::-1], "barge")  # y <-> z: 6 m wide, 12 m tall
     assert any("taller (z: 12 m) than wide (y: 6 m)" in h for h in orientation_hints(y_up, 0.0))
     # and through build_bodies, for a moving ship from a file
@@ -162,5 +165,5 @@ def test_a_ship_mesh_with_its_bow_at_minus_x_or_exported_y_up_is_warned_of(tmp_p
     data = {"domain": {"x_min": -50.0, "x_max": 100.0, "y_min": -20.0, "y_max": 20.0},
             "structures": [{"name": "b", "shape": {"kind": "file", "path": "aft.txt"},
                             "motion": {"kind": "constant", "speed_m_s": 1.0}}]}
-    with pytest.warns(MeshWarning, match="fuller near \\+x"):
+    with pytest.warns(MeshWarning, match="much fuller near \\+x"):
         build_bodies(scenario_from_dict(data), tmp_path)

@@ -89,7 +89,8 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
     assert (ds["status"].values == "complete").all()
     assert np.isfinite(ds["resistance_mean"].values).all() and (ds["resistance_mean"].values > 0).all()
     assert np.isfinite(ds["resistance_std"].values).all()
-    assert (ds["resistance_peak"].values >= ds["resistance_mean"].values).all()
+    assert (ds["resistance_peak"].values >= ds["resistance_max"].values).all()
+    assert (ds["resistance_max"].values >= ds["resistance_mean"].values).all()
     assert (ds["resistance_p99"].values > ds["resistance_p95"].values).all()
     # the ship heads along +x, so its resistance is -Fx over the same window; every component has its statistics
     assert np.allclose(ds["Fx_mean"].values, -ds["resistance_mean"].values, rtol=1e-9)

@@ -21,9 +21,10 @@ EXIT_UNSTABLE = 3
 
 
 def _console():
+    """The console on stderr: the terminal's width, or 160 columns where it is not a terminal (a log, a pipe)."""
     from rich.console import Console
 
-    return Console(stderr=True)
+    return Console(stderr=True, width=None if sys.stderr.isatty() else 160)
 
 
 def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, overwrite: bool,
@@ -38,14 +39,15 @@ def _run(scenario: Scenario, outdir: Path, threads: int | None, quiet: bool, ove
     if resume:
         sim, results = _resume(scenario, outdir, threads, con)
     else:
-        if path.exists() and not overwrite:
+        replacing = path.exists()
+        if replacing and not overwrite:
             raise ScenarioError(f"{path} exists: choose another output folder (-o), pass --overwrite, or --resume "
                                 "to continue it from its last checkpoint")
         sim = Simulation(scenario, threads=threads, base_dir=base_dir)
         ckpt.unlink(missing_ok=True)  # only now: a scenario refused above leaves the old run resumable
-        # the replaced run's load series (of its structures) and the report of its results, at its default names
-        for stale in (*outdir.glob("loads_*.csv"), outdir / "report.html", outdir / "report_statistics.csv"):
-            stale.unlink(missing_ok=True)
+        if replacing:  # the replaced run's load series (of its structures) and its report, at their default names
+            for stale in (*outdir.glob("loads_*.csv"), outdir / "report.html", outdir / "report_statistics.csv"):
+                stale.unlink(missing_ok=True)
         results = ResultsReporter(sim, path)
         if demo:
             results.file.set_attrs(origin=command)  # so that another demo may replace it
@@ -157,7 +159,7 @@ def _print_resistance(con, path: Path) -> None:
                       f"{r.start_s:.1f}-{r.end_s:.1f}", f"{r.mean_N / 1e3:.2f}", f"{r.std_N / 1e3:.2f}",
                       f"{r.largest_mean_N / 1e3:.2f}", f"{r.peak_N / 1e3:.2f}", r.window)
     con.print(table)
-    con.print("(the largest in a step includes the contact model's impact force, which its stiffness sets: "
+    con.print("(the largest in a step includes the contact model's impact force, which the contact stiffness sets: "
               "docs/physics.md §11.4)")
     con.print(f"load time series: {', '.join(str(path.parent / f'loads_{r.structure}.csv') for r in rows)}")
 
@@ -455,20 +457,25 @@ def _write_rows(path: Path, rows: list[dict]) -> None:
 
 
 def _print_sweep(ds) -> None:
-    """Each case's resistance (mean, std, largest step load [kN]) and the start of its steady window, as a table."""
+    """Each case's resistance (mean, std, largest interval mean, largest step load [kN]) and the start of its steady
+    window, as a table."""
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
 
-    names = ["steady_start_s", "resistance_mean", "resistance_std", "resistance_peak"]
-    frame = ds[names].assign(status=ds["status"].broadcast_like(ds["resistance_mean"])).to_dataframe()
+    names = ["steady_start_s", "resistance_mean", "resistance_std", "resistance_max", "resistance_peak"]
+    cases = ds[names].assign(status=ds["status"].broadcast_like(ds["resistance_mean"]))
+    if not cases["resistance_mean"].ndim:  # a sweep without parameters: the base alone
+        cases = cases.expand_dims(case=["base"])
+    frame = cases.to_dataframe()
     table = Table(title="Ice resistance of each case over its steady window")
-    for col in [*frame.index.names, "status", "window from [s]", "mean [kN]", "std [kN]", "largest in a step [kN]"]:
+    for col in [*frame.index.names, "status", "window from [s]", "mean [kN]", "std [kN]",
+                "largest interval mean [kN]", "largest in a step [kN]"]:
         table.add_column(escape(str(col)))
     for index, row in frame.iterrows():
         keys = index if isinstance(index, tuple) else (index,)
-        table.add_row(*(str(k) for k in keys), str(row["status"]), f"{row['steady_start_s']:.3g}",
-                      *(f"{row[n] / 1e3:.3g}" for n in names[1:]))
+        table.add_row(*(escape(str(k)) for k in keys), str(row["status"]), f"{row['steady_start_s']:.1f}",
+                      *(f"{row[n] / 1e3:.4g}" for n in names[1:]))
     Console(width=None if sys.stdout.isatty() else 160).print(table)
 
 

@@ -199,7 +199,8 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
             "interval (output.series_interval_s), so a negative component's extreme is its min; forces and moments "
             "in the world's axes, moments about the structure's reference point; the largest resistance within a "
             "single time step is higher (its column; as in ilss run's table) and includes the contact model's "
-            "impact force (docs/physics.md §11.4); peaks: local maxima above mean + 1 std at least 0.5 s apart; "
+            "impact force (docs/physics.md §11.4); peaks: local maxima of the signed signal (of a negative "
+            "component, its least negative moments) above mean + 1 std, about 0.5 s apart; "
             "peak frequency: of the largest Welch spectral density; resistance = the ice load along minus the "
             "heading (moving structure) or along the ice drift (fixed structure)</p>")
     return _section("statistics", "Load statistics", _table(header, out, left=2) + note)

@@ -37,9 +37,11 @@ class MotionWarning(ScenarioWarning):
 
 
 def heading_vector(heading_deg: float) -> np.ndarray:
-    """The unit vector (cos a, sin a, 0) of a heading a from +x towards +y [-]."""
+    """The unit vector (cos a, sin a, 0) of a heading a from +x towards +y [-]; exact along the axes (90 deg gives
+    (0, 1, 0), not a cosine of 6e-17 that would carry a body across a side it touches)."""
     a = math.radians(heading_deg)
-    return np.array([math.cos(a), math.sin(a), 0.0])
+    c, s = math.cos(a), math.sin(a)
+    return np.array([0.0 if abs(c) < 1e-12 else c, 0.0 if abs(s) < 1e-12 else s, 0.0])
 
 
 def load_axis(heading: np.ndarray, travel: int, ice_velocity_h: tuple[float, float]) -> tuple[np.ndarray, str]:
@@ -167,18 +169,20 @@ def orientation_hints(mesh: TriMesh, waterline_z: float) -> list[str]:
 
     out = []
     ext = np.ptp(mesh.vertices, axis=0)
-    if ext[2] > 1.5 * ext[1]:
-        out.append(f"the mesh is taller (z: {ext[2]:.4g} m) than wide (y: {ext[1]:.4g} m), unlike a ship: if it was "
-                   "exported with y up, turn it so that z is up")
     wl = hull_section(mesh.vertices, mesh.triangles, waterline_z)
-    if len(wl):
-        x = wl[:, :, 0]
-        lo, hi = float(x.min()), float(x.max())
-        aft, ahead = half_width(wl, np.array([lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo)]))
-        if aft < 0.5 * ahead:
-            out.append(f"its waterline is fuller near +x (half breadth {ahead:.3g} m) than near -x ({aft:.3g} m): a "
-                       "ship's bow points to +x in the body frame (along its heading); if its bow is at -x, turn the "
-                       "mesh or add 180 to heading_deg")
+    if not len(wl):
+        return out
+    x, y = wl[:, :, 0], wl[:, :, 1]
+    lo, hi = float(x.min()), float(x.max())
+    ship_like = hi - lo > 2.0 * float(np.ptp(y))  # a waterline much longer than wide
+    if ship_like and ext[2] > 1.5 * ext[1]:
+        out.append(f"the mesh is taller (z: {ext[2]:.4g} m) than wide (y: {ext[1]:.4g} m); if it is a ship exported "
+                   "with y up, turn it so that z is up")
+    aft, ahead = half_width(wl, np.array([lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo)]))
+    if ship_like and aft < 0.25 * ahead:
+        out.append(f"its waterline is much fuller near +x (half breadth {ahead:.3g} m) than near -x ({aft:.3g} m): a "
+                   "ship's bow points to +x in the body frame (its heading); if its bow is at -x, turn the mesh 180 "
+                   "deg about z in the file (x -> -x, y -> -y)")
     return out
 
 
@@ -186,7 +190,8 @@ def leaves_domain(body: Body, scenario: Scenario, samples: int = 200) -> str | N
     """When a body of prescribed motion (constant, or a speed table) first reaches past a side of the domain within
     the run, as a sentence naming the side and the keys to change; None if it stays inside. A side it is past at
     the start already is left alone, unless the axis is periodic: a structure must stay inside a periodic box, and
-    the run stops when it does not (Simulation._check_inside_periodic)."""
+    the run stops when it does not (Simulation._check_inside_periodic). A fixed or self-propelled body (whose speed
+    is not known beforehand) is not checked."""
     m, d = body.motion, scenario.domain
     if m.kind not in ("constant", "series"):
         return None

@@ -423,15 +423,16 @@ def run_case(case: dict, outdir) -> dict:
 COMPONENT_STATS = ("mean", "std", "min", "max")
 #: the variables of ``summarize``, in sweep.nc whether or not a case completed
 SUMMARY_KEYS = ("steady_start_s",) + tuple(
-    f"resistance_{k}" for k in ("mean", "std", "peak", "p95", "p99", "peak_frequency_Hz")) + tuple(
+    f"resistance_{k}" for k in ("mean", "std", "max", "peak", "p95", "p99", "peak_frequency_Hz")) + tuple(
     f"{q}_{k}" for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz") for k in COMPONENT_STATS)
 
 
 def summarize(path) -> dict[str, dict[str, float]]:
     """The loads of every structure in a results file, by the sweep's variable names [s, N, N m, Hz]: the steady
-    window's start steady_start_s, resistance_{mean, std, peak} from loads.ice_resistance (peak: the largest of any
-    time step), resistance_{p95, p99, peak_frequency_Hz} and {Fx, Fy, Fz, Mx, My, Mz}_{mean, std, min, max} (of the
-    interval means) from analysis.statistics, all over the same steady window."""
+    window's start steady_start_s, resistance_{mean, std, max, peak} from loads.ice_resistance (max: the largest
+    interval mean; peak: the largest of any time step), resistance_{p95, p99, peak_frequency_Hz} and
+    {Fx, Fy, Fz, Mx, My, Mz}_{mean, std, min, max} (of the interval means) from analysis.statistics, all over the
+    same steady window."""
     from .analysis.statistics import structure_statistics
     from .loads import ice_resistance
 
@@ -442,8 +443,8 @@ def summarize(path) -> dict[str, dict[str, float]]:
             per = stats[r.structure]
             s = per["resistance"]
             row = {"steady_start_s": r.start_s, "resistance_mean": r.mean_N, "resistance_std": r.std_N,
-                   "resistance_peak": r.peak_N, "resistance_p95": s.p95, "resistance_p99": s.p99,
-                   "resistance_peak_frequency_Hz": s.peak_frequency_Hz}
+                   "resistance_max": r.largest_mean_N, "resistance_peak": r.peak_N, "resistance_p95": s.p95,
+                   "resistance_p99": s.p99, "resistance_peak_frequency_Hz": s.peak_frequency_Hz}
             for q in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"):
                 row.update({f"{q}_{key}": getattr(per[q], key) for key in COMPONENT_STATS})
             out[r.structure] = row
@@ -459,7 +460,9 @@ def _attributes(name: str) -> dict[str, str]:
     if quantity == "resistance":
         what = "ice resistance (the load along the load axis)"
         if key == "peak":
-            key = "largest of any time step"
+            key = "largest of any time step (the contact model's impact force included)"
+        elif key == "max":
+            key = "largest interval mean"
     else:
         what = f"{quantity} (world axes; moments about the structure's reference point), of the interval means"
     units = "Hz" if key.endswith("Hz") else ("N m" if quantity.startswith("M") else "N")
@@ -536,7 +539,8 @@ def _coord(values: list) -> list:
 
 
 def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.Dataset:
-    """The sweep's Dataset from its case folders: the loads of ``summarize`` (resistance_mean/std/peak/p95/p99 [N],
+    """The sweep's Dataset from its case folders: the loads of ``summarize`` (steady_start_s [s],
+    resistance_mean/std/max/peak/p95/p99 [N],
     Fx_mean ... Mz_max [N, N m]; NaN where a case failed), status ("complete", "skipped" = complete from an earlier
     run, "failed", "missing"), error, seconds.
 

@@ -46,6 +46,9 @@ def lindqvist_resistance(*, length_m: float, beam_m: float, draught_m: float, st
     L = require("length_m", length_m, 0, unit="m")
     B = require("beam_m", beam_m, 0, unit="m")
     T = require("draught_m", draught_m, 0, unit="m")
+    if stem_angle_deg >= 90:
+        raise ValueError(f"stem_angle_deg = {stem_angle_deg:g}: the method is for bows raked to break the ice by "
+                         "bending (stem_angle_deg < 90); a vertical stem crushes it")
     phi = math.radians(require("stem_angle_deg", stem_angle_deg, 0, 90, unit="deg"))
     alpha = math.radians(require("entrance_angle_deg", entrance_angle_deg, 0, 90, unit="deg"))
     h = require("thickness_m", thickness_m, 0, unit="m")
@@ -61,9 +64,10 @@ def lindqvist_resistance(*, length_m: float, beam_m: float, draught_m: float, st
     psi = math.atan(math.tan(phi) / math.sin(alpha))
     lift = 1 - mu * math.sin(phi) / math.cos(psi)
     if lift <= 0:
-        raise ValueError(f"friction = {mu:g} is not allowed with stem_angle_deg = {stem_angle_deg:g}: the crushing "
-                         f"term needs friction < cos(psi)/sin(phi) = {math.cos(psi) / math.sin(phi):.3g}; the method "
-                         "is for bows raked to break the ice by bending (a stem near 90 deg crushes it)")
+        raise ValueError(f"friction = {mu:g} is not allowed with stem_angle_deg = {stem_angle_deg:g} and "
+                         f"entrance_angle_deg = {entrance_angle_deg:g}: the crushing term needs friction < "
+                         f"cos(psi)/sin(phi) = {math.cos(psi) / math.sin(phi):.3g} (psi = atan(tan(phi)/sin(alpha))); "
+                         "the method is for bows raked to break the ice by bending")
     crushing = 0.5 * sigma * h**2 * (math.tan(phi) + mu * math.cos(phi) / math.cos(psi)) / lift
     bending = (27 / 64 * sigma * B * h**1.5 / math.sqrt(E / (12 * (1 - nu**2) * g * rho_w))
                * (math.tan(psi) + mu * math.cos(phi) / (math.sin(alpha) * math.cos(psi))) * (1 + 1 / math.cos(psi)))
