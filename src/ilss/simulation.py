@@ -404,8 +404,7 @@ class Simulation:
                                 self.wall_p, self.wall_n, self.wall_mu, c.structure_stiffness_factor,
                                 c.tangential_ratio, self.zeta_wall, dt, self.wall_hist, self.force, self.torque,
                                 self.wall_force, self.wall_stats)
-            touching = self.wall_stats[:, 0] > 0  # the others' wall_force is zero
-            self.wall_load_sum += self.wall_force[touching].sum(axis=0)
+            contact.add_wall_loads(self.wall_force, self.wall_stats, self.wall_load_sum)
             self.wall_steps_summed += 1
         if self.structures.n:
             self._structure_forces(dt)

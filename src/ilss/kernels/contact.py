@@ -361,3 +361,14 @@ def wall_forces(x, v, w, nrm, R, r, m, kf, wall_p, wall_n, wall_mu, factor, kt_r
             wall_force[i, k, 2] = -fz
         stats[i, 0] = ncont
         stats[i, 1] = worst
+
+
+@nb.njit(cache=True)
+def add_wall_loads(wall_force, stats, total):
+    """total[k] += the force of the floes on wall k this step, sum of wall_force[i, k] over the floes i in contact
+    with a wall (stats[i, 0] > 0, as wall_forces leaves it) [N]."""
+    for i in range(wall_force.shape[0]):
+        if stats[i, 0] > 0.0:
+            for k in range(wall_force.shape[1]):
+                for c in range(3):
+                    total[k, c] += wall_force[i, k, c]
