@@ -25,7 +25,8 @@ from .scenario import Motion, Scenario, ScenarioError, ScenarioWarning, Structur
 
 
 class MeshWarning(ScenarioWarning):
-    """A mesh was repaired, or is implausibly large; the message says what was changed or what to check."""
+    """A mesh was repaired, or looks wrong (its size, its place or its axes); the message says what was changed or
+    what to check."""
 
 
 #: a mesh file larger than this along any axis is warned of (the largest ships are about 460 m long) [m]
@@ -137,18 +138,8 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
                                 "them or fix the mesh")
         for note in notes:
             warnings.warn(f"{where}: {note}", MeshWarning, stacklevel=2)
-        span = float(np.ptp(fixed.vertices, axis=0).max())
-        if st.shape.kind == "file" and span > MAX_PLAUSIBLE_SPAN_M:
-            warnings.warn(f"{where}: the mesh spans {span:g} m; if its coordinates are millimetres set "
-                          "shape.scale = 0.001 (centimetres: 0.01)", MeshWarning, stacklevel=2)
-        lowest = float(fixed.vertices[:, 2].min()) + st.position_m[2]
-        if st.shape.kind == "file" and lowest >= 0.0:
-            warnings.warn(f"{where}: the mesh lies wholly above the waterline (its lowest point at z = {lowest:g} m), "
-                          "so no ice below the surface reaches it; a hull file's z = 0 is its waterline: move it "
-                          "down with position_m[2] = -draught", MeshWarning, stacklevel=2)
-        if st.shape.kind == "file" and st.motion.kind != "fixed":
-            for hint in orientation_hints(fixed, -st.position_m[2]):
-                warnings.warn(f"{where}: {hint}", MeshWarning, stacklevel=2)
+        for hint in file_mesh_hints(st, fixed) if st.shape.kind == "file" else ():
+            warnings.warn(f"{where}: {hint}", MeshWarning, stacklevel=2)
         bodies.append(Body(st.name, fixed, np.array(st.position_m, float), st.heading_deg,
                            np.array(st.reference_point_m, float), st.motion, st.friction))
         leaving = leaves_domain(bodies[-1], scenario)
@@ -160,6 +151,24 @@ def build_bodies(scenario: Scenario, base: Path | None = None) -> list[Body]:
                       f"{interval:g} s: the panel pressures will be means over {interval:g} s; set "
                       f"output.series_interval_s <= {window:g} s for the window asked", ScenarioWarning, stacklevel=2)
     return bodies
+
+
+def file_mesh_hints(st: Structure, mesh: TriMesh) -> list[str]:
+    """What looks wrong with a structure's mesh file: larger than MAX_PLAUSIBLE_SPAN_M (millimetres read as metres),
+    wholly above the waterline (its keel at z = 0), or for a moving one not in the body frame (orientation_hints)."""
+    out = []
+    span = float(np.ptp(mesh.vertices, axis=0).max())
+    if span > MAX_PLAUSIBLE_SPAN_M:
+        out.append(f"the mesh spans {span:g} m; if its coordinates are millimetres set shape.scale = 0.001 "
+                   "(centimetres: 0.01)")
+    lowest = float(mesh.vertices[:, 2].min()) + st.position_m[2]
+    if lowest >= 0.0:
+        out.append(f"the mesh lies wholly above the waterline (its lowest point at z = {lowest:g} m), so no ice below "
+                   "the surface reaches it; a hull file's z = 0 is its waterline: move it down with position_m[2] = "
+                   "-draught")
+    if st.motion.kind != "fixed":
+        out += orientation_hints(mesh, -st.position_m[2])
+    return out
 
 
 def orientation_hints(mesh: TriMesh, waterline_z: float) -> list[str]:
