@@ -142,3 +142,26 @@ def test_percentiles_of_a_sawtooth_are_its_values():
     t = np.arange(0.0, 400.0, 0.05)
     s = signal_stats(t, np.mod(0.37 * t, 1.0))
     assert s.p95 == pytest.approx(0.95, abs=4e-3) and s.p99 == pytest.approx(0.99, abs=4e-3)
+
+
+def test_a_ship_headed_off_the_x_axis_gets_its_loads_in_its_own_axes_too():
+    """Heading 30 deg, a constant load of surge -500 kN and sway +20 kN, roll 1 MN m and pitch -3 MN m in the body's
+    axes: the world components are their turned sums, and surge, sway, roll, pitch come back (to 1e-9); the
+    resistance is -surge. At heading 0 there are no body rows (they would repeat Fx, Fy, Mx, My)."""
+    import math
+
+    t = np.arange(0, 100.0, 0.1)
+    a = math.radians(30.0)
+    x_b, y_b = np.array([math.cos(a), math.sin(a), 0.0]), np.array([-math.sin(a), math.cos(a), 0.0])
+    force = np.tile(-5e5 * x_b + 2e4 * y_b + [0.0, 0.0, 3e3], (len(t), 1))
+    moment = np.tile(1e6 * x_b - 3e6 * y_b, (len(t), 1))
+    ds = _results(t, force, moment).assign(structure_heading=("structure", [30.0]))
+    per = structure_statistics(ds)["s"]
+    assert list(per)[-4:] == ["surge", "sway", "roll", "pitch"]
+    for q, value in (("surge", -5e5), ("sway", 2e4), ("roll", 1e6), ("pitch", -3e6), ("resistance", 5e5)):
+        assert per[q].mean == pytest.approx(value, rel=1e-9)
+    assert per["Fx"].mean == pytest.approx(-5e5 * x_b[0] + 2e4 * y_b[0], rel=1e-9)
+    assert "surge" not in structure_statistics(_results(t, force, moment))["s"]
+    from ilss.report import _statistics_section  # the report's table gives them with their units
+    html = _statistics_section(stats_table({"s": per}), {})
+    assert "surge [kN]" in html and "roll [kN m]" in html and "pitch [kN m]" in html

@@ -432,7 +432,7 @@ def _report(results: Path, output: str | None, start: float | None) -> int:
     if rows:
         _write_rows(csv_path, rows)
         table = Table(title="Loads over the steady window (forces in N, moments in N m about the reference point; "
-                            "world axes; interval means)")
+                            "Fx ... Mz in world axes, surge, sway, roll, pitch in the body's; interval means)")
         cols = [c for c in rows[0] if c not in ("start_s", "end_s", "samples")]
         for col in cols:
             table.add_column(col)

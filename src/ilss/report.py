@@ -186,7 +186,7 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
         return _section("statistics", "Load statistics", _NO_STRUCTURES)
     out = []
     for r in rows:
-        moment = r["quantity"] in _MOMENTS
+        moment = r["quantity"] in (*_MOMENTS, "roll", "pitch")
         unit = "kN m" if moment else "kN"
         step = step_peaks.get(r["structure"], math.nan) if r["quantity"] == "resistance" else math.nan
         out.append([_e(r["structure"]), f"{_e(r['quantity'])} [{unit}]",
@@ -196,8 +196,9 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
     header = ["structure", "quantity", "mean", "std", "min", "max", "p95", "p99", "largest in a time step", "peaks",
               "peak frequency [Hz]", "window [s]", "samples"]
     note = ('<p class="note">over the steady window, of the time series samples, each the mean load over its '
-            "interval (output.series_interval_s), so a negative component's extreme is its min; forces and moments "
-            "in the world's axes, moments about the structure's reference point; the largest resistance within a "
+            "interval (output.series_interval_s), so a negative component's extreme is its min; Fx ... Mz in the "
+            "world's axes, surge, sway, roll, pitch (for a heading off x) in the body's, moments about the "
+            "structure's reference point; the largest resistance within a "
             "single time step is higher (its column; as in ilss run's table) and includes the contact model's "
             "impact force (docs/physics.md §11.4); peaks: local maxima of the signed signal (of a negative "
             "component, its least negative moments) above mean + 1 std, about 0.5 s apart; "

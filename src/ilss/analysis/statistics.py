@@ -16,6 +16,7 @@ from scipy.signal import find_peaks, welch
 
 from ilss.loads import load_direction, open_results, steady_start
 from ilss.scenario import parse_scenario
+from ilss.structures import heading_vector
 
 MIN_SPECTRUM_SAMPLES = 8
 
@@ -100,10 +101,14 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
 
 
 QUANTITIES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz", "resistance")
+#: the loads in the body's axes (x_b along the heading, y_b to port), added for a heading off the world's x axis
+BODY_QUANTITIES = ("surge", "sway", "roll", "pitch")
 
 
 def structure_statistics(results, start_s=None) -> dict[str, dict[str, SignalStats]]:
-    """Per structure name: statistics of Fx, Fy, Fz [N], Mx, My, Mz [N m] and resistance [N].
+    """Per structure name: statistics of Fx, Fy, Fz [N], Mx, My, Mz [N m] (world axes) and resistance [N]; for a
+    body headed off the world's x axis also surge = F . x_b, sway = F . y_b [N], roll = M . x_b, pitch = M . y_b
+    [N m] (x_b = (cos a, sin a, 0) its heading, y_b = (-sin a, cos a, 0) to port; z and yaw are the world's).
 
     resistance = F . e with e from loads.load_direction, as in loads.ice_resistance: -heading for a
     moving body (R = -F . e_heading), the ice drift for a fixed one. Window: t >= start_s if given,
@@ -123,6 +128,11 @@ def structure_statistics(results, start_s=None) -> dict[str, dict[str, SignalSta
         e, _ = load_direction(ds, k, sc)
         signals = [force[:, k, i] for i in range(3)] + [moment[:, k, i] for i in range(3)] + [force[:, k] @ e]
         out[name] = {q: signal_stats(t, s, start_s=start) for q, s in zip(QUANTITIES, signals)}
+        x_b = heading_vector(float(ds["structure_heading"].values[k]))
+        if x_b[1] != 0.0:
+            y_b = np.array([-x_b[1], x_b[0], 0.0])
+            body = [force[:, k] @ x_b, force[:, k] @ y_b, moment[:, k] @ x_b, moment[:, k] @ y_b]
+            out[name].update({q: signal_stats(t, s, start_s=start) for q, s in zip(BODY_QUANTITIES, body)})
     return out
 
 
