@@ -769,7 +769,7 @@ def _named_key(loc: tuple, msg: str) -> tuple:
     """``loc`` (a table) extended by the dotted key that a cross-key check's message begins with (e.g. a section's
     'level.element_diameter_m must be ...'), where that key is a field there; else ``loc`` itself."""
     m = re.match(r"([A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*)(?=\s|=|$)", msg)
-    if m is None or not _is_table(loc):
+    if m is None or not _models_at(loc):  # loc a value, not a table
         return loc
     path = tuple(m.group(1).split("."))
     for k, part in enumerate(path):
@@ -778,11 +778,12 @@ def _named_key(loc: tuple, msg: str) -> tuple:
     return loc + path
 
 
-def _is_table(loc: tuple) -> bool:
-    """Whether the error location ``loc`` is a table (a model), not a value."""
+def _models_at(loc: tuple) -> list[type[BaseModel]]:
+    """The models a table at the error location ``loc`` can be (several for a union, e.g. the shapes); none where
+    ``loc`` is a value, not a table."""
     models: list[type[BaseModel]] = [Scenario]
     for part in loc:
-        if isinstance(part, int):
+        if not isinstance(part, str):
             continue
         owner = next((m for m in models if part in m.model_fields), None)
         if owner is None:  # a union's tag: the branch whose kind it is
@@ -790,24 +791,7 @@ def _is_table(loc: tuple) -> bool:
         else:
             models = _models(owner.model_fields[part].annotation)
         if not models:
-            return False
-    return True
-
-
-def _models_at(loc: tuple) -> list[type[BaseModel]]:
-    """The models a table at the error location ``loc`` can be (several for a union, e.g. the shapes)."""
-    models: list[type[BaseModel]] = [Scenario]
-    for part in loc:
-        if not isinstance(part, str):
-            continue
-        owner = next((m for m in models if part in m.model_fields), None)
-        if owner is None:
-            models = [m for m in models if "kind" in m.model_fields and m.model_fields["kind"].default == part]
-            continue
-        inner = _models(owner.model_fields[part].annotation)
-        if not inner:
-            break
-        models = inner
+            return []
     return models
 
 
