@@ -18,12 +18,14 @@ pv = pytest.importorskip("pyvista")
 iio = pytest.importorskip("imageio.v3")
 pytest.importorskip("imageio_ffmpeg")
 
+import ilss.viewer.data as viewer_data  # noqa: E402
 from ilss.io.threeda import export_3da  # noqa: E402
 from ilss.simulation import ResultsReporter, Simulation  # noqa: E402
 from shared_cases import PILE_SPEED, pile_scenario, run_to_file  # noqa: E402
 from ilss.viewer.data import Animation, StructureMesh  # noqa: E402
 from ilss.viewer.export import export_images, export_video  # noqa: E402
 from ilss.viewer.offscreen import offscreen_plotter  # noqa: E402
+from ilss.viewer import scene as scene_module  # noqa: E402
 from ilss.viewer.scene import Scene, ViewSettings  # noqa: E402
 
 SIZE = (320, 200)
@@ -46,9 +48,10 @@ def threeda(results, tmp_path_factory):
     return path
 
 
-def field(frames: int = 3) -> Animation:
+def field(frames: int = 3, pressure=None) -> Animation:
     """3 x 3 flat floes 6 m apart whose speed rank differs from their size rank, with contact forces and
-    cluster ids, and a 3 m box structure at x = 20 m that moves +4 m in x in each frame."""
+    cluster ids, and a 3 m box structure at x = 20 m that moves +4 m in x in each frame; pressure (frames, panels)
+    [Pa] on its 12 panels, if given."""
     g = np.arange(3) * 6.0
     xy = np.array([(x, y) for y in g for x in g])
     n = len(xy)
@@ -69,7 +72,12 @@ def field(frames: int = 3) -> Animation:
     offset[:, 0, 0] = 4.0 * np.arange(frames)
     return Animation.from_arrays(np.arange(frames) * 0.5, pos, quat, vel, radius, thickness, force=force,
                                  cluster=cluster, domain=(-5, 34, -5, 17, -2, 2), structures=[hull],
-                                 structure_offset=offset)
+                                 structure_offset=offset, pressure=pressure)
+
+
+def top_panels(mesh: StructureMesh) -> np.ndarray:
+    """Whether each panel of a box lies on its top face."""
+    return np.isclose(mesh.vertices[mesh.triangles][:, :, 2], mesh.vertices[:, 2].max()).all(axis=1)
 
 
 @pytest.fixture
@@ -132,6 +140,23 @@ def test_results_file_gives_frames_structures_boundaries_and_loads(results):
     assert a.nearest_frame(0.33) == 2
     lo, hi = a.quantity_range("speed")
     assert 0 <= lo < hi
+    a.close()
+
+
+def test_results_file_gives_each_frames_panel_pressure_and_its_running_peak(results, monkeypatch):
+    a = Animation.open(results)
+    with h5py.File(results, "r", locking=False) as f:
+        t = f["time"][:]
+        pressure = f["panel_normal_force"][:] / f["panel_area"][:]  # one structure: the file's order
+    assert a.has_pressure and a.pressure_times == pytest.approx(t)
+    assert np.ptp(pressure, axis=0).max() > 1e4  # the pile is loaded, and not alike in every sample
+    monkeypatch.setattr(viewer_data, "PRESSURE_CHUNK", 2)  # the running peak read in pieces
+    for k in (3, 1, 2, 0, 3):  # backwards starts the peak again
+        s = int(np.argmin(np.abs(t - a.times[k])))
+        assert a.pressure(k) == pytest.approx(pressure[s], rel=1e-12)
+        assert a.pressure(k, peak=True) == pytest.approx(pressure[:s + 1].max(axis=0), rel=1e-12)
+    largest = pressure.max(axis=0)
+    assert a.pressure_range() == pytest.approx((0.0, np.percentile(largest[largest > 0], 99)), rel=1e-12)
     a.close()
 
 
@@ -232,6 +257,38 @@ def test_light_and_point_detail_and_cluster_colours_render(scene):
         assert all(at(img, scene.floe_display_position(i)).max() > 30 for i in range(scene.animation.n_floes))
     with pytest.raises(ValueError, match="colour_by"):
         scene.apply(ViewSettings(colour_by="pressure"))
+    with pytest.raises(ValueError, match="structure_colour_by = 'pressure': this data has no panel pressures"):
+        scene.apply(ViewSettings(structure_colour_by="pressure"))
+
+
+def test_hull_panels_take_the_colour_of_their_pressure_and_unloaded_ones_are_grey():
+    box = field().structures[0]
+    top = top_panels(box)
+    pressure = np.zeros((3, len(top)))
+    pressure[0, top] = 150e3  # the top face loaded at frame 0 only
+    plotter = offscreen_plotter(SIZE)
+    sc = Scene(plotter, field(pressure=pressure), ViewSettings(background=(0.0, 0.0, 0.0),
+                                                               structure_colour_by="pressure",
+                                                               pressure_range_kPa=(0.0, 200.0)))
+    sc.set_view("top")
+    centre = np.array([20.4, 6.3, 1.5])  # on the top face, off its diagonal
+    sc.apply(ViewSettings(background=(0.0, 0.0, 0.0), structure_colour=scene_module.UNLOADED_COLOUR))
+    sc.show_frame(1)
+    grey = at(sc.image(), sc.world_to_display([centre + [4.0, 0.0, 0.0]])[0])  # a hull of that colour, lit
+    for k, by, loaded in ((0, "pressure", True), (1, "pressure", False), (1, "peak_pressure", True)):
+        sc.apply(ViewSettings(background=(0.0, 0.0, 0.0), structure_colour_by=by, pressure_range_kPa=(0.0, 200.0)))
+        sc.show_frame(k)
+        px = at(sc.image(), sc.world_to_display([centre + [4.0 * k, 0.0, 0.0]])[0])
+        if loaded:
+            assert map_position(px, scene_module.PRESSURE_MAP) == pytest.approx(0.75, abs=0.04), (k, by, px)
+        else:
+            assert np.abs(px - grey).max() <= 2 and grey.min() > 100, (k, by, px, grey)
+    assert sc.pressure_range() == (0.0, 200.0)
+    sc.apply(ViewSettings(structure_colour_by="peak_pressure", show_floes=False, background=(0.0, 0.0, 0.0)))
+    assert sc.pressure_range() == pytest.approx((0.0, 150.0))  # the data's: 0 to the loaded panels' peak
+    img = sc.image()
+    assert all(at(img, sc.floe_display_position(i)).max() <= 1 for i in range(sc.animation.n_floes))
+    plotter.close()
 
 
 # -- export ----------------------------------------------------------------------------------------
@@ -300,6 +357,33 @@ def test_ilss_render_takes_the_colour_range_map_and_background(results, tmp_path
                      (["--colour-map", "nope"], "matplotlib colour map"), (["--background", "white"], "#RRGGBB")):
         run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / "x"), *bad)
         assert run.returncode == 2 and why in run.stderr
+
+
+def test_ilss_render_colours_the_hull_by_its_pressure_and_leaves_the_floes_out(results, threeda, tmp_path):
+    images = {}
+    for name, extra in (("plain", ["--colour-by", "constant"]),
+                        ("peak", ["--hull-colour-by", "peak_pressure", "--no-floes"])):
+        run = _headless(str(results), "--time", "0.6", "-o", str(tmp_path / name), "--size", "240x136",
+                        "--background", "#000000", *extra)
+        assert run.returncode == 0, run.stderr
+        images[name] = iio.imread(tmp_path / name / "frame_00003.png")[..., :3].astype(int)
+    plain, peak = images["plain"], images["peak"]
+    scene = np.arange(plain.shape[1]) < 0.8 * plain.shape[1]  # left of the floes' colour bar
+    hull = (plain[..., 0] - plain[..., 1] > 60) & scene  # the pile in its red
+    floes = (plain[..., 2] > 200) & (plain[..., 2] >= plain[..., 0] + 10) & scene  # the floes in their light blue
+    assert hull.sum() > 100 and floes.sum() > 20
+    # this short run loads only two small panels: the pile is light grey, the floes are gone
+    assert np.mean((np.ptp(peak[hull], axis=1) <= 15) & (peak[hull].min(axis=1) > 60)) > 0.95
+    assert np.mean(peak[floes].max(axis=1) <= 1) > 0.9  # where they were: the background (or a box edge behind)
+    assert peak[:, :int(0.2 * peak.shape[1])].max(axis=2).sum() > plain[:, :int(0.2 * peak.shape[1])].max(axis=2).sum()
+    for bad, why in ((["--pressure-range", "5,1"], "LO must be below HI"),
+                     (["--hull-colour-by", "stress"], "invalid choice")):
+        run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / "x"), *bad)
+        assert run.returncode == 2 and why in run.stderr
+    run = _headless(str(threeda), "--time", "2", "-o", str(tmp_path / "y"), "--hull-colour-by", "pressure")
+    assert run.returncode == 2 and "--hull-colour-by pressure: " in run.stderr
+    assert "has no panel pressures" in run.stderr
+    assert not (tmp_path / "y").exists()
 
 
 def test_ilss_render_writes_a_video_of_a_3da_file_without_display(threeda, tmp_path):

@@ -275,6 +275,28 @@ def test_results_file_frame_slider_moves_the_plot_cursor(qtbot, results):
     assert np.all(win.plot.axes.get_lines()[0].get_ydata() >= 0)
 
 
+def test_hull_colour_offers_the_pressure_only_with_panel_pressures(qtbot, field, results):
+    win = _window(qtbot, field)
+    assert not win.panel.hull_colour_by.isEnabled()  # no panel pressures in this data
+    win.load(results)
+    _top_view(win)
+    panel = win.panel
+    assert panel.hull_colour_by.isEnabled()
+    panel.structure_colour.set_colour(QColor(250, 200, 0))
+    pile = win.animation.structures[0]
+    cap = pile.vertices.mean(axis=0) + win.animation.frame(win.scene.current_frame).structure_offset[0]
+    xy = win.scene.world_to_display([cap])[0]  # the top of the pile, where no ice presses
+    assert _close(_pixel(win, xy)[2:], [0], tol=60) and _pixel(win, xy)[0] > 150  # yellow
+    panel.hull_colour_by.setCurrentIndex(panel.hull_colour_by.findData("peak_pressure"))
+    assert win.scene.settings.structure_colour_by == "peak_pressure"
+    grey = _pixel(win, xy)
+    assert np.ptp(grey) <= 20 and grey.min() > 100, grey  # an unloaded panel: light grey
+    panel.show_floes.setChecked(False)
+    assert not win.scene.settings.show_floes
+    win.set_animation(field)  # data without pressures: back to one colour
+    assert panel.hull_colour_by.currentData() == "constant" and not panel.hull_colour_by.isEnabled()
+
+
 def test_exports_from_the_window(qtbot, field, tmp_path):
     import imageio.v3 as iio
     import imageio_ffmpeg

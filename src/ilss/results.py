@@ -120,6 +120,12 @@ def written_count(t) -> int:
     return int(np.argmax(bad)) if bad.any() else len(t)
 
 
+def nearest_sample(sample_times, t: float) -> int:
+    """Index of the sample time nearest t [s] (the first of two equally near); the panel forces there are the means
+    over the interval that ends at that sample."""
+    return int(np.argmin(np.abs(np.asarray(sample_times, dtype=float) - float(t))))
+
+
 def open_h5(path):
     """h5py.File(path, "r") without HDF5's file locking, so that a file a run is still writing opens; where this
     process already has the file open with locking (xarray's default), with it (HDF5 refuses a second flag)."""

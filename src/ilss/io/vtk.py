@@ -44,7 +44,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from ..results import written_count
+from ..results import nearest_sample, written_count
 
 #: polar segments of the rounded rim, from the top cap edge (+90 deg) to the bottom one (-90 deg); even,
 #: so the widest ring (phi = 0, radius R + r) is a ring
@@ -235,8 +235,7 @@ def _write_structures(path: Path, ds, k: int, t: float, origin0, static) -> None
     ntri = len(tri)
     ns = written_count(ds["time"].values) if ds.sizes.get("sample", 0) else 0
     if ns:
-        j = int(np.argmin(np.abs(ds["time"].values[:ns] - t)))
-        force = ds["panel_normal_force"][j].values
+        force = ds["panel_normal_force"][nearest_sample(ds["time"].values[:ns], t)].values
     else:
         force = np.full(ntri, np.nan)
     pressure = np.divide(force, area, out=np.zeros(ntri), where=area > 0)

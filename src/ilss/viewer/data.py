@@ -3,8 +3,9 @@
 :class:`Animation` is the one object the 3D scene, the window and the exporters read: floe sizes, the
 frame times, one :class:`Frame` at a time (read on demand, so a 100k-floe run with many frames is not
 held in memory), the structure meshes with their offset per frame, the static boundaries (domain box,
-walls) and the ice load time series. Lengths are in m, velocities in m/s, forces in N, times in s
-(``time_unit == "step"`` for a 3DA file, which carries step numbers but no time step).
+walls), the ice load time series and the ice pressure on the structures' panels. Lengths are in m,
+velocities in m/s, forces in N, pressures in Pa, times in s (``time_unit == "step"`` for a 3DA file,
+which carries step numbers but no time step).
 
 A results file may still be growing (a run writes it and makes it consistent on disk every few seconds);
 :meth:`Animation.refresh` reopens it and picks up the new frames.
@@ -18,6 +19,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ..results import nearest_sample
 from . import boundaries
 
 #: the first bytes of every HDF5 (NetCDF-4) file
@@ -26,6 +28,11 @@ _HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 BASE_QUANTITIES = ("speed", "diameter", "thickness")
 #: at most this many frames (evenly spaced) are read to find the range of a per-frame quantity
 RANGE_SAMPLE_FRAMES = 64
+#: rows (samples) of the panel pressures read at a time for the running peak and the range
+PRESSURE_CHUNK = 256
+#: the pressure range tops out at this percentile of the loaded panels' largest pressures over the run, so that one
+#: impact on a small panel does not wash out the colours of the rest
+PRESSURE_RANGE_PERCENTILE = 99.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,6 +82,10 @@ class FrameSource(Protocol):
     def close(self) -> None:
         """Release the file."""
 
+    def pressure_rows(self, a: int, b: int) -> np.ndarray:
+        """Ice pressure (b - a, P) [Pa] on every panel at samples a..b-1 (only sources of animations that have
+        pressure_times): the panels of structure 0, then 1, ..., each in its triangles' order."""
+
 
 @dataclass
 class _Memory:
@@ -87,6 +98,7 @@ class _Memory:
     force: np.ndarray | None
     cluster: np.ndarray | None
     offsets: np.ndarray
+    pressure: np.ndarray | None = None
 
     def read(self, k: int) -> Frame:
         return Frame(time=float(self.times[k]), position=self.position[k], quaternion=self.quaternion[k],
@@ -100,6 +112,9 @@ class _Memory:
     def close(self) -> None:
         pass
 
+    def pressure_rows(self, a: int, b: int) -> np.ndarray:
+        return self.pressure[a:b]
+
 
 @dataclass(eq=False)
 class Animation:
@@ -110,7 +125,8 @@ class Animation:
     ``domain`` = (xmin, xmax, ymin, ymax, zmin, zmax) [m]; ``walls`` = [(point (3,), unit normal (3,))];
     ``plates`` = polygons (k, 3) [m] to draw for the static boundaries (the walls clipped to the domain, or
     a 3DA file's rplates); ``lines`` = segments (2, 3) [m] (a 3DA file's static lines); ``loads`` maps a
-    structure name to (time (S,) [s], force (S, 3) [N]).
+    structure name to (time (S,) [s], force (S, 3) [N]); ``pressure_times`` (S,) [s] are the times of the panel
+    pressure samples (None: the data has none), each the mean over the interval that ends then.
     """
 
     times: np.ndarray
@@ -126,9 +142,11 @@ class Animation:
     loads: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     has_force: bool = False
     has_cluster: bool = False
+    pressure_times: np.ndarray | None = None
     path: Path | None = None
     time_unit: str = "s"
     _ranges: dict[str, tuple[float, float]] = field(default_factory=dict, repr=False)
+    _peak: tuple[int, np.ndarray] | None = field(default=None, repr=False)
 
     # -- building ------------------------------------------------------------------------------------
     @classmethod
@@ -149,10 +167,13 @@ class Animation:
 
     @classmethod
     def from_arrays(cls, times, position, quaternion, velocity, radius, thickness, force=None, cluster=None,
-                    domain=None, structures=(), structure_offset=None, loads=None) -> Animation:
+                    domain=None, structures=(), structure_offset=None, loads=None, pressure=None,
+                    pressure_times=None) -> Animation:
         """An animation held in memory: position, velocity (F, N, 3) [m, m/s], quaternion (F, N, 4) (w, x, y, z),
         radius R and thickness h (N,) [m], optional force (F, N, 3) [N], cluster (F, N) int, structure_offset
-        (F, S, 3) [m] for the StructureMesh list ``structures``. domain defaults to the floes' bounding box."""
+        (F, S, 3) [m] for the StructureMesh list ``structures``, pressure (K, P) [Pa] on the structures' panels
+        (in the order of Source.pressure_rows) at pressure_times (K,) [s] (default: the frame times). domain
+        defaults to the floes' bounding box."""
         position = np.asarray(position, dtype=float)
         nf, n = position.shape[:2]
         radius = np.asarray(radius, dtype=float)
@@ -163,7 +184,10 @@ class Animation:
         times = np.asarray(times, dtype=float)
         source = _Memory(times, position, np.asarray(quaternion, dtype=float), np.asarray(velocity, dtype=float),
                          None if force is None else np.asarray(force, dtype=float),
-                         None if cluster is None else np.asarray(cluster), offsets)
+                         None if cluster is None else np.asarray(cluster), offsets,
+                         None if pressure is None else np.asarray(pressure, dtype=float))
+        if pressure is not None:
+            pressure_times = times if pressure_times is None else np.asarray(pressure_times, dtype=float)
 
         if domain is None:
             reach = float(np.max(radius + thickness / 2)) if n else 0.0
@@ -172,7 +196,8 @@ class Animation:
             domain = (lo[0], hi[0], lo[1], hi[1], lo[2], hi[2])
         return cls(times=times, radius=radius, thickness=thickness, diameter=2 * radius + thickness, source=source,
                    structures=structures, domain=tuple(float(v) for v in domain), loads=dict(loads or {}),
-                   has_force=force is not None, has_cluster=cluster is not None)
+                   has_force=force is not None, has_cluster=cluster is not None,
+                   pressure_times=None if pressure is None else pressure_times)
 
     # -- reading -------------------------------------------------------------------------------------
     @property
@@ -204,10 +229,11 @@ class Animation:
             return False
         grown = new.n_frames > self.n_frames or _samples(new) > _samples(self)
         if grown:
-            old = self.source
+            old, peak = self.source, self._peak
             for name in self.__dataclass_fields__:
                 setattr(self, name, getattr(new, name))
             self._ranges = {}
+            self._peak = peak  # the samples it was taken over are written and do not change
             old.close()
         else:
             new.close()
@@ -245,6 +271,40 @@ class Animation:
                 raise ValueError("this data has no cluster ids")
             return frame.cluster.astype(float)
         raise ValueError(f"unknown quantity {quantity!r}; expected one of {', '.join(self.quantities())}")
+
+    @property
+    def has_pressure(self) -> bool:
+        """Whether the data has ice pressures on structure panels."""
+        return self.pressure_times is not None and len(self.pressure_times) > 0 and bool(self.structures)
+
+    def pressure(self, k: int, peak: bool = False) -> np.ndarray:
+        """Ice pressure (P,) [Pa] on every panel at frame k (the order of FrameSource.pressure_rows): the mean over
+        the load interval of the sample nearest the frame (ilss.results.nearest_sample, as the VTK export), or
+        with peak the largest of those means up to that sample."""
+        if not self.has_pressure:
+            raise ValueError("this data has no panel pressures")
+        s = nearest_sample(self.pressure_times, self.times[range(self.n_frames)[k]])
+        return self._peak_to(s) if peak else self.source.pressure_rows(s, s + 1)[0]
+
+    def _peak_to(self, s: int) -> np.ndarray:
+        """The largest pressure (P,) [Pa] of each panel over samples 0..s, carried on from the last call when it
+        asked for an earlier sample (playing forward reads each sample once)."""
+        done, peak = self._peak if self._peak is not None and self._peak[0] <= s else (-1, None)
+        for a in range(done + 1, s + 1, PRESSURE_CHUNK):
+            most = self.source.pressure_rows(a, min(a + PRESSURE_CHUNK, s + 1)).max(axis=0)
+            peak = most if peak is None else np.fmax(peak, most)
+        self._peak = (s, peak)
+        return peak
+
+    def pressure_range(self) -> tuple[float, float]:
+        """(0, the PRESSURE_RANGE_PERCENTILE-th percentile of the loaded panels' largest pressures over the run)
+        [Pa]; (0, 1) when no panel is loaded."""
+        if "pressure" not in self._ranges:
+            largest = self._peak_to(len(self.pressure_times) - 1)
+            loaded = largest[np.isfinite(largest) & (largest > 0)]
+            top = float(np.percentile(loaded, PRESSURE_RANGE_PERCENTILE)) if len(loaded) else 1.0
+            self._ranges["pressure"] = (0.0, top)
+        return self._ranges["pressure"]
 
     def quantity_range(self, quantity: str) -> tuple[float, float]:
         """(min, max) of a quantity over the data: all floes for sizes, and for per-frame quantities over all

@@ -1,4 +1,5 @@
-"""The window's left tool panel: background, floe colours, shapes, playback, camera and the picked floe.
+"""The window's left tool panel: background, floe colours, shapes (the hull's colour or its ice pressure),
+playback, camera and the picked floe.
 
 :class:`ToolPanel` holds the widgets and turns their state into a :class:`~ilss.viewer.scene.ViewSettings`
 (:meth:`ToolPanel.settings`); it emits :attr:`ToolPanel.settings_changed` whenever one of them changes.
@@ -21,6 +22,8 @@ from .playback import DEFAULT_FPS, MAX_FPS, MIN_FPS
 #: colour-by choices: label -> ViewSettings.colour_by ('force' and 'cluster' only when the data has them)
 COLOUR_BY = {"Speed": "speed", "Diameter": "diameter", "Thickness": "thickness", "Contact force": "force",
              "Cluster id": "cluster", "Constant": "constant"}
+#: hull colour choices: label -> ViewSettings.structure_colour_by (the pressures only when the data has them)
+HULL_COLOUR_BY = {"One colour": "constant", "Ice pressure": "pressure", "Peak ice pressure": "peak_pressure"}
 #: colours offered in the colour dialog's custom slots: sea, ice, hull, steel, night sky, white
 CUSTOM_COLOURS = ("#1f4e79", "#e8f1f8", "#b22222", "#7f8c8d", "#101820", "#ffffff")
 
@@ -140,6 +143,17 @@ class ToolPanel(QWidget):
         self.show_structures = QCheckBox("hull / structures")
         self.show_structures.setChecked(s.show_structures)
         self.structure_colour = ColourButton(s.structure_colour, "Hull colour")
+        self.hull_colour_by = QComboBox()
+        for label, key in HULL_COLOUR_BY.items():
+            self.hull_colour_by.addItem(label, key)
+        self.hull_colour_by.setCurrentIndex(max(self.hull_colour_by.findData(s.structure_colour_by), 0))
+        self.hull_colour_by.setToolTip("the hull in one colour, or each panel by the ice pressure on it (the mean "
+                                       "over the load interval at the frame) or by its largest value so far; "
+                                       "panels without ice are light grey")
+        self.hull_colour_by.currentIndexChanged.connect(self.settings_changed)
+        self.show_floes = QCheckBox("floes")
+        self.show_floes.setChecked(s.show_floes)
+        self.show_floes.setToolTip("off: the hull's pressures unhidden by the ice")
         self.show_boundaries = QCheckBox("static boundaries")
         self.show_boundaries.setChecked(s.show_boundaries)
         self.boundary_colour = ColourButton(s.boundary_colour, "Boundary colour")
@@ -154,20 +168,23 @@ class ToolPanel(QWidget):
         self.detail.setToolTip("floes as rounded disks (full), flat 8-sided disks (light) or points; auto: "
                                "lighter for big fields")
         self.detail.currentIndexChanged.connect(self.settings_changed)
-        for w in (self.show_structures, self.show_boundaries):
+        for w in (self.show_structures, self.show_boundaries, self.show_floes):
             w.toggled.connect(self.settings_changed)
         for w in (self.structure_colour, self.boundary_colour):
             w.colour_changed.connect(self.settings_changed)
         self.transparency.valueChanged.connect(self._transparency_moved)
         grid.addWidget(self.show_structures, 0, 0)
         grid.addWidget(self.structure_colour, 0, 1)
-        grid.addWidget(self.show_boundaries, 1, 0)
-        grid.addWidget(self.boundary_colour, 1, 1)
-        grid.addWidget(QLabel("Transparency"), 2, 0)
-        grid.addWidget(self._transparency_label, 2, 1)
-        grid.addWidget(self.transparency, 3, 0, 1, 2)
-        grid.addWidget(QLabel("Floe detail"), 4, 0)
-        grid.addWidget(self.detail, 4, 1)
+        grid.addWidget(QLabel("Hull colour"), 1, 0)
+        grid.addWidget(self.hull_colour_by, 1, 1)
+        grid.addWidget(self.show_boundaries, 2, 0)
+        grid.addWidget(self.boundary_colour, 2, 1)
+        grid.addWidget(self.show_floes, 3, 0)
+        grid.addWidget(QLabel("Transparency"), 4, 0)
+        grid.addWidget(self._transparency_label, 4, 1)
+        grid.addWidget(self.transparency, 5, 0, 1, 2)
+        grid.addWidget(QLabel("Floe detail"), 6, 0)
+        grid.addWidget(self.detail, 6, 1)
         self._transparency_moved(self.transparency.value(), emit=False)
         return box
 
@@ -252,6 +269,14 @@ class ToolPanel(QWidget):
         self.colour_by.blockSignals(False)
         self.floe_colour.setEnabled(self.colour_by.currentData() == "constant")
 
+    def set_pressure_available(self, available: bool) -> None:
+        """Offer the hull's pressure colours only when the data has panel pressures (else one colour)."""
+        self.hull_colour_by.blockSignals(True)
+        if not available:
+            self.hull_colour_by.setCurrentIndex(self.hull_colour_by.findData("constant"))
+        self.hull_colour_by.setEnabled(available)
+        self.hull_colour_by.blockSignals(False)
+
     def set_colour_by(self, key: str) -> None:
         """Colour floes by this quantity ('speed', 'diameter', ..., 'constant')."""
         k = self.colour_by.findData(key)
@@ -295,4 +320,5 @@ class ToolPanel(QWidget):
             if fixed else None,
             show_structures=self.show_structures.isChecked(), show_boundaries=self.show_boundaries.isChecked(),
             structure_colour=self.structure_colour.rgb, boundary_colour=self.boundary_colour.rgb,
+            structure_colour_by=self.hull_colour_by.currentData(), show_floes=self.show_floes.isChecked(),
             structure_opacity=1.0 - self.transparency.value() / 100.0, detail=self.detail.currentText())

@@ -2,6 +2,7 @@
 
     ilss render FILE --time 10,30,60 -o frames/ [--size 1280x720] [--format png|bmp] [--colour-by speed]
                 [--range 0,2] [--colour-map viridis] [--background #ffffff]
+                [--hull-colour-by pressure|peak_pressure] [--pressure-range 0,500] [--no-floes]
     ilss render FILE --video out.mp4 [--fps 10] [--first K] [--last K] [--size 1280x720] [--codec mjpeg]
 
 This module imports no VTK until the command runs, so ``ilss --help`` works without the ``view`` extra.
@@ -15,6 +16,7 @@ import sys
 from pathlib import Path
 
 COLOUR_CHOICES = ("speed", "diameter", "constant", "thickness", "force", "cluster")
+HULL_COLOUR_CHOICES = ("constant", "pressure", "peak_pressure")
 VIEW_CHOICES = ("reset", "top", "side", "bow")
 #: exit status for bad input (as the other ilss commands)
 EXIT_BAD_INPUT = 2
@@ -35,15 +37,18 @@ def _times(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"times {text!r}: expected numbers [s] separated by commas") from None
 
 
-def _range(text: str) -> tuple[float, float]:
+def _range(text: str, unit: str = "in the colour quantity's unit", example: str = "0,2") -> tuple[float, float]:
     try:
         lo, hi = (float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"range {text!r}: expected LO,HI in the colour quantity's unit, e.g. "
-                                         "0,2") from None
+        raise argparse.ArgumentTypeError(f"range {text!r}: expected LO,HI {unit}, e.g. {example}") from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise argparse.ArgumentTypeError(f"range {text!r}: LO must be below HI, both finite")
     return lo, hi
+
+
+def _pressure_range(text: str) -> tuple[float, float]:
+    return _range(text, "in kPa", "0,500")
 
 
 def _colour(text: str) -> tuple[float, float, float]:
@@ -82,6 +87,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help="a matplotlib colour map (default: coolwarm, blue to red)")
     p.add_argument("--background", type=_colour, default=None, metavar="#RRGGBB",
                    help="background colour (default: #1c212b, dark blue-grey)")
+    p.add_argument("--hull-colour-by", "--hull-color-by", dest="hull_colour_by", choices=HULL_COLOUR_CHOICES,
+                   default="constant", help="structure colour: constant, or each panel's ice pressure (the mean over "
+                   "the load interval at the frame) or its peak so far; panels without ice are light grey "
+                   "(default: constant)")
+    p.add_argument("--pressure-range", type=_pressure_range, default=None, metavar="LO,HI",
+                   help="the pressure colour map's range [kPa] (default: 0 to the 99th percentile of the loaded "
+                   "panels' peaks over the run)")
+    p.add_argument("--no-floes", dest="show_floes", action="store_false",
+                   help="leave the floes out (to see the structures' pressures)")
     p.add_argument("--view", choices=VIEW_CHOICES, default="reset", help="camera preset (default: reset)")
     p.add_argument("--fps", type=float, default=10, help="video frames per second (default: 10)")
     p.add_argument("--first", type=int, default=0, help="first frame of the video (default: 0)")
@@ -115,8 +129,13 @@ def _render(args) -> int:
     with Animation.open(path) as anim:
         if not anim.n_frames:
             raise ValueError(f"{path}: no complete frames to render")
+        if args.hull_colour_by != "constant" and not anim.has_pressure:
+            raise ValueError(f"--hull-colour-by {args.hull_colour_by}: {path} has no panel pressures (a results file "
+                             "of a run with structures has them; a 3DA file has none)")
         chosen = {"background": args.background} if args.background is not None else {}
         settings = ViewSettings(colour_by=args.colour_by, colour_range=args.colour_range, colour_map=args.colour_map,
+                                structure_colour_by=args.hull_colour_by, pressure_range_kPa=args.pressure_range,
+                                show_floes=args.show_floes,
                                 **chosen).check()
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames"),
                    TimeRemainingColumn())

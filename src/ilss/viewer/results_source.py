@@ -3,7 +3,8 @@
 The file is read with h5py, without HDF5 file locking, so it opens while a run still writes it. Only
 complete frames and samples count: the writer stores a frame's time last, so a frame is complete when its
 time is finite and later than the one before. Optional per-frame variables used when present:
-``contact_force`` (frame, floe, xyz) [N] and ``cluster`` (frame, floe), the bonded-ice cluster id.
+``contact_force`` (frame, floe, xyz) [N], ``cluster`` (frame, floe), the bonded-ice cluster id, and
+``panel_normal_force`` (sample, panel) [N], which over ``panel_area`` gives the ice pressure on the structures.
 """
 
 from __future__ import annotations
@@ -24,11 +25,15 @@ def _text(value) -> str:
 class ResultsSource:
     """Frames of a results file, read on demand from an open (lock-free) handle."""
 
-    def __init__(self, path: Path, n_frames: int, n_structures: int, origin0: np.ndarray) -> None:
+    def __init__(self, path: Path, n_frames: int, n_structures: int, origin0: np.ndarray,
+                 panels: np.ndarray | None = None, area: np.ndarray | None = None) -> None:
+        """panels: the file's panel indices in the order of the structures' triangles; area: their areas [m^2]."""
         self.path = path
         self.n_frames = n_frames
         self.n_structures = n_structures
         self.origin0 = origin0
+        self.panels = panels
+        self.area = area
         self._f: h5py.File | None = None
 
     def _file(self) -> h5py.File:
@@ -36,15 +41,18 @@ class ResultsSource:
             self._f = open_h5(self.path)
         return self._f
 
-    def read(self, k: int) -> Frame:
+    def _with_file(self, read):
+        """read(file), again on a reopened file if it fails (the writer changed the file under an open handle)."""
         try:
-            return self._read(k)
-        except (OSError, KeyError, ValueError, RuntimeError):  # the writer changed the file under an open handle
+            return read(self._file())
+        except (OSError, KeyError, ValueError, RuntimeError):
             self.close()
-            return self._read(k)
+            return read(self._file())
 
-    def _read(self, k: int) -> Frame:
-        f = self._file()
+    def read(self, k: int) -> Frame:
+        return self._with_file(lambda f: self._read(f, k))
+
+    def _read(self, f: h5py.File, k: int) -> Frame:
         offset = (f["structure_position"][k] - self.origin0 if self.n_structures else np.zeros((0, 3)))
         pos = f["position"][k]
         return Frame(time=float(f["frame_time"][k]), position=pos, quaternion=f["quaternion"][k],
@@ -53,6 +61,10 @@ class ResultsSource:
                      cluster=f["cluster"][k].astype(np.int64) if "cluster" in f else None,
                      structure_offset=offset, ids=np.arange(len(pos)))
 
+    def pressure_rows(self, a: int, b: int) -> np.ndarray:
+        force = self._with_file(lambda f: f["panel_normal_force"][a:b])[:, self.panels]
+        return np.divide(force, self.area, out=np.zeros_like(force), where=self.area > 0)
+
     def reload(self) -> Animation:
         return open_results(self.path)
 
@@ -60,6 +72,12 @@ class ResultsSource:
         if self._f is not None:
             self._f.close()
             self._f = None
+
+
+def _panel_order(f: h5py.File, n_structures: int) -> np.ndarray:
+    """The file's panel indices, structure by structure, in the order of each one's triangles (as _structures)."""
+    ps = f["panel_structure"][:].astype(np.int64)
+    return np.concatenate([np.flatnonzero(ps == b) for b in range(n_structures)])
 
 
 def _structures(f: h5py.File) -> list[StructureMesh]:
@@ -102,7 +120,11 @@ def open_results(path) -> Animation:
         D = f["diameter"][:]
         structures = _structures(f)
         origin0 = _origin0(f, ns, nf) if structures else np.zeros((0, 3))
-        loads = {}
+        loads, pressure_times, panels, area = {}, None, None, None
+        if structures and "panel_normal_force" in f and ns:
+            pressure_times = f["time"][:ns]
+            panels = _panel_order(f, len(structures))
+            area = f["panel_area"][:][panels]
         if structures and "structure_force" in f:
             t = f["time"][:ns]
             force = f["structure_force"][:ns]
@@ -114,6 +136,6 @@ def open_results(path) -> Animation:
     domain = (d.x_min, d.x_max, d.y_min, d.y_max, d.z_min, d.z_max)
     walls = [(np.asarray(w.point, float), np.asarray(w.normal, float) / np.linalg.norm(w.normal)) for w in d.walls]
     return Animation(times=times, radius=R, thickness=h, diameter=D,
-                     source=ResultsSource(path, nf, len(structures), origin0), structures=structures,
+                     source=ResultsSource(path, nf, len(structures), origin0, panels, area), structures=structures,
                      domain=domain, walls=walls, plates=wall_plates(domain, walls), loads=loads,
-                     has_force=has_force, has_cluster=has_cluster, path=path)
+                     has_force=has_force, has_cluster=has_cluster, pressure_times=pressure_times, path=path)

@@ -1,10 +1,11 @@
-"""The 3D scene of an animation on any pyvista plotter: floes, structures, static boundaries, colour bar.
+"""The 3D scene of an animation on any pyvista plotter: floes, structures, static boundaries, colour bars.
 
 Shared by the desktop window (a ``pyvistaqt.QtInteractor``) and the offscreen renderer (a
 ``pyvista.Plotter(off_screen=True)``). Floes are GPU glyphs (``vtkGlyph3DMapper``): one template surface
 (see :mod:`ilss.viewer.glyphs`) per floe, scaled by (D, D, h) and turned by the floe's quaternion, so a frame
 change only uploads the floe centres, quaternions, sizes and colours. Structures are triangle meshes moved
-by their offset since frame 0; the static boundaries are the domain box's edges, the walls (clipped to the
+by their offset since frame 0, in one colour or coloured panel by panel by the ice pressure on them (a second
+colour bar, on the left); the static boundaries are the domain box's edges, the walls (clipped to the
 box) and a 3DA file's static plates and lines.
 
 Display coordinates (pick_floe, floe_display_position): pixels of the render window, origin at the
@@ -33,6 +34,13 @@ TITLES = {"speed": "speed [m/s]", "diameter": "diameter [m]", "thickness": "thic
 #: cluster ids are coloured by id modulo this many distinct colours (the categorical map CLUSTER_MAP)
 CLUSTER_COLOURS = 20
 CLUSTER_MAP = "tab20"
+#: how structures can be coloured: one colour, the ice pressure on each panel, or its largest value so far
+STRUCTURE_COLOUR_BY = ("constant", "pressure", "peak_pressure")
+#: colour map and colour bar titles of the panel pressure, and the colour of panels without ice then (light grey,
+#: apart from every colour of the map)
+PRESSURE_MAP = "rainbow"
+UNLOADED_COLOUR = (0.8, 0.8, 0.8)
+PRESSURE_TITLES = {"pressure": "pressure\n[kPa]", "peak_pressure": "peak pressure\n[kPa]"}
 #: opacity of the wall plates (their outline stays opaque)
 PLATE_OPACITY = 0.25
 #: structures at least this opaque hide the floes behind them from picking
@@ -59,7 +67,13 @@ class ViewSettings:
     colour_map: a matplotlib colour map name (default 'coolwarm', blue to red).
     detail: 'auto' (full below glyphs.LIGHT_FROM floes, light below glyphs.POINTS_FROM, else points), 'full'
     (rounded dilated disks), 'light' (flat 8-sided disks) or 'points'.
-    structure_opacity: 0 (invisible) .. 1 (opaque). show_time: the frame's time (or step) in the top-left corner.
+    structure_colour_by: 'constant' (structure_colour), 'pressure' (the ice pressure on each panel: its normal
+    ice force over its area, the mean over the load interval of the sample nearest the frame) or 'peak_pressure'
+    (the largest of those means up to the frame), in PRESSURE_MAP; panels without ice are UNLOADED_COLOUR.
+    pressure_range_kPa: (lo, hi) [kPa], None for 0 .. the run's PRESSURE_RANGE_PERCENTILE-th percentile of the
+    panels' peaks (ilss.viewer.data).
+    structure_opacity: 0 (invisible) .. 1 (opaque). show_floes: off to see the structures' pressures unhidden.
+    show_time: the frame's time (or step) in the top-left corner.
     """
 
     background: Colour = (0.11, 0.13, 0.17)
@@ -69,9 +83,12 @@ class ViewSettings:
     colour_map: str = "coolwarm"
     show_colour_bar: bool = True
     show_time: bool = True
+    show_floes: bool = True
     show_structures: bool = True
     show_boundaries: bool = True
     structure_colour: Colour = (0.72, 0.22, 0.16)
+    structure_colour_by: str = "constant"
+    pressure_range_kPa: tuple[float, float] | None = None
     boundary_colour: Colour = (0.62, 0.68, 0.75)
     structure_opacity: float = 1.0
     detail: str = "auto"
@@ -80,6 +97,11 @@ class ViewSettings:
         """Self, after checking the choices (ValueError naming the field and what is allowed)."""
         if self.colour_by not in COLOUR_BY:
             raise ValueError(f"colour_by = {self.colour_by!r}; expected one of {', '.join(COLOUR_BY)}")
+        if self.structure_colour_by not in STRUCTURE_COLOUR_BY:
+            raise ValueError(f"structure_colour_by = {self.structure_colour_by!r}; expected one of "
+                             f"{', '.join(STRUCTURE_COLOUR_BY)}")
+        if self.pressure_range_kPa is not None and not self.pressure_range_kPa[0] <= self.pressure_range_kPa[1]:
+            raise ValueError(f"pressure_range_kPa = {self.pressure_range_kPa!r}; expected (lo, hi) with lo <= hi")
         if self.detail not in glyphs.DETAILS:
             raise ValueError(f"detail = {self.detail!r}; expected one of {', '.join(glyphs.DETAILS)}")
         if not 0.0 <= self.structure_opacity <= 1.0:
@@ -109,18 +131,13 @@ class Scene:
         self._floes.GetProperty().SetAmbient(0.25)
         self._floes.GetProperty().SetDiffuse(0.8)
         plotter.add_actor(self._floes, reset_camera=False, name="floes")
-        self._structures = self._add_structures()
+        self._pressure_lut = pv.LookupTable(PRESSURE_MAP)
+        self._pressure_lut.nan_color = UNLOADED_COLOUR
+        self._meshes, self._structures = self._add_structures()
         self._outline, self._plates = self._add_boundaries()
-        self._bar = vtkScalarBarActor()
-        self._bar.SetLookupTable(self._lut)
-        self._bar.SetPosition(0.84, 0.06)
-        self._bar.SetWidth(0.13)
-        self._bar.SetHeight(0.8)
-        self._bar.SetBarRatio(0.22)
-        self._bar.SetNumberOfLabels(5)
-        self._bar.SetVerticalTitleSeparation(8)
-        self._bar.UnconstrainedFontSizeOn()
-        plotter.add_actor(self._bar, reset_camera=False, name="colour bar")
+        self._bar = self._add_colour_bar(self._lut, 0.84, 0.8, "colour bar")
+        self._pressure_bar = self._add_colour_bar(self._pressure_lut, 0.05, 0.72, "pressure colour bar")
+        self._pressure_bar.GetTitleTextProperty().SetJustificationToLeft()
         self._clock = vtkTextActor()
         self._clock.GetPositionCoordinate().SetCoordinateSystemToNormalizedViewport()
         self._clock.GetPositionCoordinate().SetValue(0.02, 0.94)
@@ -133,15 +150,39 @@ class Scene:
             self.show_frame(0)
 
     # -- building ------------------------------------------------------------------------------------
-    def _add_structures(self) -> list[vtkActor]:
-        actors = []
+    def _add_colour_bar(self, lut: pv.LookupTable, x: float, height: float, name: str) -> vtkScalarBarActor:
+        """A vertical colour bar of lut whose lower left corner is at (x, 0.06), height high (fractions of the
+        window's width and height)."""
+        bar = vtkScalarBarActor()
+        bar.SetLookupTable(lut)
+        bar.SetPosition(x, 0.06)
+        bar.SetWidth(0.13)
+        bar.SetHeight(height)
+        bar.SetBarRatio(0.22)
+        bar.SetNumberOfLabels(5)
+        bar.SetVerticalTitleSeparation(8)
+        bar.UnconstrainedFontSizeOn()
+        self.plotter.add_actor(bar, reset_camera=False, name=name)
+        return bar
+
+    def _add_structures(self) -> tuple[list[pv.PolyData], list[vtkActor]]:
+        """Each structure's mesh (with a cell array 'pressure_kPa' for its panels' colours) and actor."""
+        meshes, actors = [], []
         for s in self.animation.structures:
             tri = np.asarray(s.triangles, dtype=np.int64)
             faces = np.column_stack([np.full(len(tri), 3), tri]).ravel()
             mesh = pv.PolyData(np.asarray(s.vertices, dtype=float), faces)
-            actors.append(self.plotter.add_mesh(mesh, name=f"structure {s.name}", reset_camera=False,
-                                                specular=0.2, smooth_shading=False))
-        return actors
+            actor = self.plotter.add_mesh(mesh, name=f"structure {s.name}", reset_camera=False, specular=0.2,
+                                          smooth_shading=False)
+            mesh.cell_data["pressure_kPa"] = np.full(len(tri), np.nan)
+            mapper = actor.GetMapper()
+            mapper.SetLookupTable(self._pressure_lut)
+            mapper.SetUseLookupTableScalarRange(True)
+            mapper.SetScalarModeToUseCellFieldData()
+            mapper.SelectColorArray("pressure_kPa")
+            meshes.append(mesh)
+            actors.append(actor)
+        return meshes, actors
 
     def _add_boundaries(self) -> tuple[vtkActor | None, vtkActor | None]:
         a = self.animation
@@ -206,8 +247,31 @@ class Scene:
         self._lut.scalar_range = self.colour_range()  # the data's range grows with a growing file
         for actor, offset in zip(self._structures, fr.structure_offset):
             actor.SetPosition(*offset)
+        self._colour_structures()
         self._clock.SetInput(f"step {fr.time:.0f}" if a.time_unit == "step" else f"t = {fr.time:.2f} s")
         self.plotter.render()
+
+    def _colour_structures(self) -> None:
+        """Put the current frame's panel pressures [kPa] (NaN where no ice presses) on the structures' meshes."""
+        by = self.settings.structure_colour_by
+        if by == "constant" or self.current_frame is None:
+            return
+        p = self.animation.pressure(self.current_frame, peak=by == "peak_pressure") / 1e3
+        p = np.where(p > 0, p, np.nan)
+        start = 0
+        for mesh in self._meshes:
+            mesh.cell_data["pressure_kPa"] = p[start:start + mesh.n_cells]
+            start += mesh.n_cells
+        self._pressure_lut.scalar_range = self.pressure_range()
+
+    def pressure_range(self) -> tuple[float, float]:
+        """The range [kPa] the structures' colour map spans: the settings' or 0 .. the data's (see ViewSettings)."""
+        s = self.settings
+        lo, hi = (s.pressure_range_kPa if s.pressure_range_kPa is not None
+                  else np.asarray(self.animation.pressure_range()) / 1e3)
+        if hi <= lo:
+            hi = lo + max(abs(lo) * 1e-6, 1e-9)
+        return float(lo), float(hi)
 
     def _values(self, fr: Frame) -> np.ndarray:
         q = self.settings.colour_by
@@ -224,6 +288,9 @@ class Scene:
         if s.colour_by not in ("constant", *self.animation.quantities()):
             raise ValueError(f"colour_by = {s.colour_by!r}: this data has "
                              f"{', '.join(self.animation.quantities())} (and 'constant')")
+        if s.structure_colour_by != "constant" and not self.animation.has_pressure:
+            raise ValueError(f"structure_colour_by = {s.structure_colour_by!r}: this data has no panel pressures "
+                             "(a results file of a run with structures has them; a 3DA file has none)")
         old = self.settings
         self.settings = s
         self.plotter.set_background(tuple(float(c) for c in s.background))
@@ -231,11 +298,20 @@ class Scene:
         if self._frame is not None and (old.colour_by != s.colour_by):
             self._cloud.point_data["value"] = self._values(self._frame)
         self._colour_floes()
+        self._floes.SetVisibility(s.show_floes)
+        pressure = s.structure_colour_by != "constant"
         for actor in self._structures:
             actor.SetVisibility(s.show_structures and s.structure_opacity > 0)
+            actor.GetMapper().SetScalarVisibility(pressure)
             prop = actor.GetProperty()
             prop.SetColor(*map(float, s.structure_colour))
+            if pressure:  # highlights in white, not in the hull's colour (SetColor sets the specular colour too)
+                prop.SetSpecularColor(1.0, 1.0, 1.0)
             prop.SetOpacity(s.structure_opacity)
+        if pressure:
+            self._colour_structures()
+        self._pressure_bar.SetTitle(PRESSURE_TITLES.get(s.structure_colour_by, ""))
+        self._pressure_bar.SetVisibility(pressure and s.show_colour_bar and s.show_structures)
         for actor in (self._outline, self._plates):
             if actor is not None:
                 actor.SetVisibility(s.show_boundaries)
@@ -270,11 +346,13 @@ class Scene:
             self._lut_key = key
         self._lut.scalar_range = self.colour_range()
         self._bar.SetTitle(TITLES.get(s.colour_by, ""))
-        self._bar.SetVisibility(s.show_colour_bar and not constant and s.colour_by != "cluster")
+        self._bar.SetVisibility(s.show_colour_bar and s.show_floes and not constant and s.colour_by != "cluster")
         ink = (0.0, 0.0, 0.0) if np.dot(s.background, (0.299, 0.587, 0.114)) > 0.5 else (1.0, 1.0, 1.0)
         self._clock.SetVisibility(s.show_time)
         self._clock.GetTextProperty().SetColor(ink)
-        for text, points in ((self._bar.GetTitleTextProperty(), 14), (self._bar.GetLabelTextProperty(), 12)):
+        texts = [(t, points) for bar in (self._bar, self._pressure_bar)
+                 for t, points in ((bar.GetTitleTextProperty(), 14), (bar.GetLabelTextProperty(), 12))]
+        for text, points in texts:
             text.SetColor(ink)
             text.SetFontSize(points)
             text.ShadowOff()
@@ -320,7 +398,8 @@ class Scene:
         w, h = self.plotter.ren_win.GetSize()
         reach_x = np.max(np.abs(corners[:, 0] - w / 2)) / (w / 2)
         reach_y = np.max(np.abs(corners[:, 1] - h / 2)) / (h / 2)
-        reach = max(reach_x / (FIT_X_BAR if self._bar.GetVisibility() else FIT_X), reach_y / FIT_Y)
+        bars = self._bar.GetVisibility() or self._pressure_bar.GetVisibility()
+        reach = max(reach_x / (FIT_X_BAR if bars else FIT_X), reach_y / FIT_Y)
         if np.isfinite(reach) and reach > 0:
             self.plotter.camera.Zoom(1.0 / reach)
 

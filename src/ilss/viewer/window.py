@@ -162,6 +162,7 @@ class ViewerWindow(QMainWindow):
         self.animation = animation
         self._live_range = None
         self.panel.set_quantities(animation.quantities())
+        self.panel.set_pressure_available(animation.has_pressure)
         self.scene = Scene(self.plotter, animation, self.view_settings())
         self.scene.set_parallel_projection(self.panel.parallel.isChecked())
         self.panel.set_data_range(*self.scene.colour_range())
@@ -186,6 +187,7 @@ class ViewerWindow(QMainWindow):
         self.playback.set_frame_count(a.n_frames)
         if self.scene is not None and self.scene.current_frame is not None:
             self._grow_live_range()
+            self.panel.set_pressure_available(a.has_pressure)
             self.scene.apply(self.view_settings())  # the data's range may have grown
             self.panel.set_data_range(*self.scene.colour_range())
         if self.playback.frame == before:
