@@ -233,6 +233,38 @@ def test_structure_moves_with_its_offset_and_hiding_removes_its_pixels(scene):
     assert at(scene.image(), now).max() <= 1
 
 
+def test_following_the_structures_frames_them_and_keeps_them_in_place(scene):
+    box = scene.animation.structures[0]
+    scene.apply(ViewSettings(follow_structures=True))
+    scene.set_view("top")
+    centre = box.vertices.mean(axis=0)
+    lo, hi = box.vertices.min(axis=0), box.vertices.max(axis=0)
+    pad = max(scene_module.FOLLOW_MARGIN * 3.0, scene_module.FOLLOW_MARGIN_M)  # the box is 3 m wide
+    shown = []
+    for k in (0, 2, 1):
+        scene.show_frame(k)
+        offset = scene.animation.frame(k).structure_offset[0]
+        assert scene.bounds() == pytest.approx(np.ravel(np.column_stack([lo + offset - pad, hi + offset + pad])))
+        shown.append((scene.world_to_display([centre + offset])[0], scene.floe_display_position(4)))
+    for box_xy, _ in shown[1:]:
+        assert box_xy == pytest.approx(shown[0][0], abs=0.5)  # the box stays where it is in the picture
+    assert shown[1][1][0] < shown[0][1][0] - 10  # and the floes, at rest, go by (2 frames: 8 m)
+    scene.apply(ViewSettings(follow_structures=False))
+    assert scene.bounds() == scene.animation.domain and scene.followed is None
+
+
+def test_an_export_with_a_following_scenes_camera_shows_what_that_scene_shows(scene, tmp_path):
+    scene.apply(ViewSettings(follow_structures=True))
+    scene.set_view("reset")
+    scene.show_frame(2)
+    seen = scene.image()
+    common = {"frames": [2], "size": SIZE, "settings": scene.settings, "camera": scene.plotter.camera}
+    same = export_images(scene.animation, tmp_path / "same", followed=scene.followed, **common)
+    lagging = export_images(scene.animation, tmp_path / "lag", **common)  # placed as if for frame 0: 8 m behind
+    assert np.abs(iio.imread(same[0])[..., :3].astype(int) - seen).max() <= 2
+    assert np.abs(iio.imread(lagging[0])[..., :3].astype(int) - seen).max() > 100
+
+
 def test_pick_finds_the_floe_at_its_display_position(scene):
     n = scene.animation.n_floes
     for view, parallel in (("top", False), ("reset", False), ("reset", True)):
@@ -380,6 +412,8 @@ def test_ilss_render_colours_the_hull_by_its_pressure_and_leaves_the_floes_out(r
                      (["--hull-colour-by", "stress"], "invalid choice")):
         run = _headless(str(results), "--time", "0.2", "-o", str(tmp_path / "x"), *bad)
         assert run.returncode == 2 and why in run.stderr
+    run = _headless(str(threeda), "--time", "2", "-o", str(tmp_path / "y"), "--follow")
+    assert run.returncode == 2 and "--follow: " in run.stderr and "has no structures to follow" in run.stderr
     run = _headless(str(threeda), "--time", "2", "-o", str(tmp_path / "y"), "--hull-colour-by", "pressure")
     assert run.returncode == 2 and "--hull-colour-by pressure: " in run.stderr
     assert "has no panel pressures" in run.stderr

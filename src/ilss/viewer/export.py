@@ -36,10 +36,13 @@ def _size(size) -> tuple[int, int]:
     return w, h
 
 
-def _scene(animation: Animation, size: tuple[int, int], settings: ViewSettings | None, view: str, camera) -> Scene:
+def _scene(animation: Animation, size: tuple[int, int], settings: ViewSettings | None, view: str, camera,
+           followed) -> Scene:
     scene = Scene(offscreen_plotter(size), animation, settings)
     if camera is not None:
         scene.plotter.renderer.camera = camera.copy()
+        if followed is not None:
+            scene.followed = followed
     else:
         scene.set_view(view)
     return scene
@@ -62,14 +65,15 @@ def _frame_at(animation: Animation, t: float) -> int:
 
 def export_images(animation: Animation, out_dir, times: Sequence[float] | None = None,
                   frames: Sequence[int] | None = None, size=(1280, 720), fmt: str = "png",
-                  settings: ViewSettings | None = None, view: str = "reset", camera=None,
+                  settings: ViewSettings | None = None, view: str = "reset", camera=None, followed=None,
                   progress: Progress | None = None) -> list[Path]:
     """Write one image per frame into out_dir as ``frame_KKKKK.<fmt>`` (K = frame index); returns the paths.
 
     times [s]: the frames nearest these times; frames: frame indices (negative count from the end); neither:
     every frame. size = (width, height) [px]; fmt 'png' or 'bmp'; view: a Scene.set_view preset ('reset', 'top',
-    'side', 'bow'); camera: a pyvista Camera to copy instead (e.g. a window's ``plotter.camera``);
-    progress(done, total) is called after each image.
+    'side', 'bow'); camera: a pyvista Camera to copy instead (e.g. a window's ``plotter.camera``), with followed
+    the structures' mean offset [m] it was placed for when the settings follow them (that scene's
+    ``Scene.followed``; default: frame 0's); progress(done, total) is called after each image.
     """
     import imageio.v3 as iio
 
@@ -88,7 +92,7 @@ def export_images(animation: Animation, out_dir, times: Sequence[float] | None =
     ks = list(dict.fromkeys(ks))  # each frame once, in the order asked
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    scene = _scene(animation, size, settings, view, camera)
+    scene = _scene(animation, size, settings, view, camera, followed)
     paths = []
     try:
         for done, k in enumerate(ks, 1):
@@ -105,11 +109,12 @@ def export_images(animation: Animation, out_dir, times: Sequence[float] | None =
 
 def export_video(animation: Animation, path, size=(1280, 720), fps: float = 10, first: int = 0,
                  last: int | None = None, codec: str | None = None, settings: ViewSettings | None = None,
-                 view: str = "reset", camera=None, progress: Progress | None = None) -> Path:
+                 view: str = "reset", camera=None, followed=None, progress: Progress | None = None) -> Path:
     """Write frames first..last (inclusive; negative count from the end; last=None: the last frame) as a video.
 
     path: ``.mp4`` (H.264) or ``.avi`` (codec 'mpeg4', tagged XVID, or 'mjpeg'); size = (width, height) [px],
-    both even; fps: frames per second of the video; view, camera and progress as for :func:`export_images`.
+    both even; fps: frames per second of the video; view, camera, followed and progress as for
+    :func:`export_images`.
     Returns the path.
     """
     import imageio_ffmpeg
@@ -140,7 +145,7 @@ def export_video(animation: Animation, path, size=(1280, 720), fps: float = 10, 
         raise ValueError(f"frame range {first}..{last}: the last frame comes before the first")
     pix_fmt, options = _CODEC_OPTIONS[codec]
     path.parent.mkdir(parents=True, exist_ok=True)
-    scene = _scene(animation, (w, h), settings, view, camera)
+    scene = _scene(animation, (w, h), settings, view, camera, followed)
     writer = imageio_ffmpeg.write_frames(str(path), (w, h), fps=fps, codec=codec, pix_fmt_in="rgb24",
                                          pix_fmt_out=pix_fmt, macro_block_size=1, quality=None,
                                          output_params=options, ffmpeg_log_level="error")

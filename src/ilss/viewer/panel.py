@@ -93,7 +93,7 @@ class ToolPanel(QWidget):
         lay = QVBoxLayout(self)
         lay.setContentsMargins(6, 6, 6, 6)
         for box in (self._display_box(settings), self._floe_box(settings), self._shape_box(settings),
-                    self._time_box(), self._camera_box(), self._info_box()):
+                    self._time_box(), self._camera_box(settings), self._info_box()):
             lay.addWidget(box)
         lay.addStretch(1)
 
@@ -222,7 +222,7 @@ class ToolPanel(QWidget):
         grid.addWidget(self.speed, 4, 0, 1, 2)
         return box
 
-    def _camera_box(self) -> QGroupBox:
+    def _camera_box(self, s) -> QGroupBox:
         box = QGroupBox("Camera")
         grid = QGridLayout(box)
         self.views = {}
@@ -235,7 +235,12 @@ class ToolPanel(QWidget):
         self.parallel = QCheckBox("parallel projection")
         self.parallel.setToolTip("off: perspective")
         grid.addWidget(self.parallel, 2, 0, 1, 2)
-        grid.addWidget(QLabel("drag: rotate, right drag / wheel: zoom,\nshift or middle drag: pan"), 3, 0, 1, 2)
+        self.follow = QCheckBox("follow the hull")
+        self.follow.setChecked(s.follow_structures)
+        self.follow.setToolTip("frame the hull and structures, not the domain, and move with them")
+        self.follow.toggled.connect(self.settings_changed)
+        grid.addWidget(self.follow, 3, 0, 1, 2)
+        grid.addWidget(QLabel("drag: rotate, right drag / wheel: zoom,\nshift or middle drag: pan"), 4, 0, 1, 2)
         return box
 
     def _info_box(self) -> QGroupBox:
@@ -321,4 +326,5 @@ class ToolPanel(QWidget):
             show_structures=self.show_structures.isChecked(), show_boundaries=self.show_boundaries.isChecked(),
             structure_colour=self.structure_colour.rgb, boundary_colour=self.boundary_colour.rgb,
             structure_colour_by=self.hull_colour_by.currentData(), show_floes=self.show_floes.isChecked(),
+            follow_structures=self.follow.isChecked(),
             structure_opacity=1.0 - self.transparency.value() / 100.0, detail=self.detail.currentText())

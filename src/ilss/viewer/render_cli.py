@@ -3,6 +3,7 @@
     ilss render FILE --time 10,30,60 -o frames/ [--size 1280x720] [--format png|bmp] [--colour-by speed]
                 [--range 0,2] [--colour-map viridis] [--background #ffffff]
                 [--hull-colour-by pressure|peak_pressure] [--pressure-range 0,500] [--no-floes]
+                [--view reset|top|side|bow] [--follow]
     ilss render FILE --video out.mp4 [--fps 10] [--first K] [--last K] [--size 1280x720] [--codec mjpeg]
 
 This module imports no VTK until the command runs, so ``ilss --help`` works without the ``view`` extra.
@@ -97,6 +98,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--no-floes", dest="show_floes", action="store_false",
                    help="leave the floes out (to see the structures' pressures)")
     p.add_argument("--view", choices=VIEW_CHOICES, default="reset", help="camera preset (default: reset)")
+    p.add_argument("--follow", action="store_true",
+                   help="frame the structures (not the domain) and move the camera with them")
     p.add_argument("--fps", type=float, default=10, help="video frames per second (default: 10)")
     p.add_argument("--first", type=int, default=0, help="first frame of the video (default: 0)")
     p.add_argument("--last", type=int, default=None, help="last frame of the video, inclusive (default: the last)")
@@ -129,13 +132,15 @@ def _render(args) -> int:
     with Animation.open(path) as anim:
         if not anim.n_frames:
             raise ValueError(f"{path}: no complete frames to render")
+        if args.follow and not anim.structures:
+            raise ValueError(f"--follow: {path} has no structures to follow")
         if args.hull_colour_by != "constant" and not anim.has_pressure:
             raise ValueError(f"--hull-colour-by {args.hull_colour_by}: {path} has no panel pressures (a results file "
                              "of a run with structures has them; a 3DA file has none)")
         chosen = {"background": args.background} if args.background is not None else {}
         settings = ViewSettings(colour_by=args.colour_by, colour_range=args.colour_range, colour_map=args.colour_map,
                                 structure_colour_by=args.hull_colour_by, pressure_range_kPa=args.pressure_range,
-                                show_floes=args.show_floes,
+                                show_floes=args.show_floes, follow_structures=args.follow,
                                 **chosen).check()
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames"),
                    TimeRemainingColumn())

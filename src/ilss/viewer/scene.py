@@ -45,6 +45,9 @@ PRESSURE_TITLES = {"pressure": "pressure\n[kPa]", "peak_pressure": "peak pressur
 PLATE_OPACITY = 0.25
 #: structures at least this opaque hide the floes behind them from picking
 OCCLUDING_OPACITY = 0.5
+#: following the structures, the view frames their bounding box widened by this fraction of its largest side on
+#: each side (at least FOLLOW_MARGIN_M) [m]
+FOLLOW_MARGIN, FOLLOW_MARGIN_M = 0.15, 2.0
 #: the preset views fit the bounds within these fractions of the window's half-width (with and without the
 #: colour bar, which starts at 0.84 of the width) and half-height (below the time label)
 FIT_X, FIT_X_BAR, FIT_Y = 0.92, 0.64, 0.85
@@ -73,6 +76,7 @@ class ViewSettings:
     pressure_range_kPa: (lo, hi) [kPa], None for 0 .. the run's PRESSURE_RANGE_PERCENTILE-th percentile of the
     panels' peaks (ilss.viewer.data).
     structure_opacity: 0 (invisible) .. 1 (opaque). show_floes: off to see the structures' pressures unhidden.
+    follow_structures: the views frame the structures (not the domain) and the camera moves with them.
     show_time: the frame's time (or step) in the top-left corner.
     """
 
@@ -91,6 +95,7 @@ class ViewSettings:
     pressure_range_kPa: tuple[float, float] | None = None
     boundary_colour: Colour = (0.62, 0.68, 0.75)
     structure_opacity: float = 1.0
+    follow_structures: bool = False
     detail: str = "auto"
 
     def check(self) -> ViewSettings:
@@ -120,6 +125,8 @@ class Scene:
         self.settings = replace(settings or ViewSettings()).check()
         self.current_frame: int | None = None
         self._frame: Frame | None = None
+        self._preset = "reset"
+        self._followed: np.ndarray | None = None  # the structures' mean offset [m] the camera was placed at
         self._cloud = pv.PolyData()
         self._lut = pv.LookupTable()
         self._lut_key: tuple | None = None
@@ -247,9 +254,34 @@ class Scene:
         self._lut.scalar_range = self.colour_range()  # the data's range grows with a growing file
         for actor, offset in zip(self._structures, fr.structure_offset):
             actor.SetPosition(*offset)
+        self._follow()
         self._colour_structures()
         self._clock.SetInput(f"step {fr.time:.0f}" if a.time_unit == "step" else f"t = {fr.time:.2f} s")
         self.plotter.render()
+
+    @property
+    def followed(self) -> np.ndarray | None:
+        """The structures' mean offset [m] the camera is placed for while it follows them (else None); set it
+        after giving the plotter another scene's camera."""
+        return None if self._followed is None else self._followed.copy()
+
+    @followed.setter
+    def followed(self, offset) -> None:
+        self._followed = None if offset is None else np.asarray(offset, dtype=float).copy()
+
+    def _follow(self) -> None:
+        """Following the structures, move the camera (and its focal point) by their mean offset since it was
+        placed, so that they stay where they are in the picture."""
+        if not (self.settings.follow_structures and self.animation.structures and self._frame is not None):
+            self._followed = None
+            return
+        now = np.asarray(self._frame.structure_offset, dtype=float).mean(axis=0)
+        if self._followed is not None:
+            cam = self.plotter.camera
+            step = now - self._followed
+            cam.position = tuple(np.asarray(cam.position) + step)
+            cam.focal_point = tuple(np.asarray(cam.focal_point) + step)
+        self._followed = now
 
     def _colour_structures(self) -> None:
         """Put the current frame's panel pressures [kPa] (NaN where no ice presses) on the structures' meshes."""
@@ -312,6 +344,8 @@ class Scene:
             self._colour_structures()
         self._pressure_bar.SetTitle(PRESSURE_TITLES.get(s.structure_colour_by, ""))
         self._pressure_bar.SetVisibility(pressure and s.show_colour_bar and s.show_structures)
+        if s.follow_structures != old.follow_structures:
+            self.set_view(self._preset)  # frame the structures, or the domain again
         for actor in (self._outline, self._plates):
             if actor is not None:
                 actor.SetVisibility(s.show_boundaries)
@@ -362,7 +396,15 @@ class Scene:
 
     # -- camera --------------------------------------------------------------------------------------
     def bounds(self) -> tuple[float, float, float, float, float, float]:
-        """(xmin, xmax, ymin, ymax, zmin, zmax) [m] that the preset views frame: the domain, else the floes."""
+        """(xmin, xmax, ymin, ymax, zmin, zmax) [m] that the preset views frame: following the structures, their
+        bounding box in the frame shown, widened (FOLLOW_MARGIN); else the domain, else the floes."""
+        a = self.animation
+        if self.settings.follow_structures and a.structures:
+            offsets = self._frame.structure_offset if self._frame is not None else np.zeros((len(a.structures), 3))
+            points = np.concatenate([np.asarray(m.vertices, float) + o for m, o in zip(a.structures, offsets)])
+            lo, hi = points.min(axis=0), points.max(axis=0)
+            pad = max(FOLLOW_MARGIN * float(np.max(hi - lo)), FOLLOW_MARGIN_M)
+            return tuple(float(v) for pair in zip(lo - pad, hi + pad) for v in pair)
         if self.animation.domain is not None:
             return tuple(self.animation.domain)
         return tuple(self.plotter.renderer.ComputeVisiblePropBounds())
@@ -372,6 +414,7 @@ class Scene:
         if preset not in VIEWS:
             raise ValueError(f"view {preset!r}; expected one of {', '.join(VIEWS)}")
         direction, up = VIEWS[preset]
+        self._preset = preset
         b = np.asarray(self.bounds(), dtype=float)
         centre = 0.5 * (b[0::2] + b[1::2])
         size = float(np.linalg.norm(b[1::2] - b[0::2])) or 1.0
@@ -381,6 +424,8 @@ class Scene:
         cam.up = up
         self._frame_bounds()
         self.plotter.renderer.camera.is_set = True
+        self._followed = None
+        self._follow()
         self.plotter.render()
 
     def set_parallel_projection(self, on: bool) -> None:

@@ -349,7 +349,8 @@ class ViewerWindow(QMainWindow):
 
         with _Progress(self, "Writing images", len(times)) as progress:
             paths = export_images(self.animation, folder, times=times, size=size, fmt=fmt,
-                                  settings=self.scene.settings, camera=self.plotter.camera, progress=progress)
+                                  settings=self.scene.settings, camera=self.plotter.camera,
+                                  followed=self.scene.followed, progress=progress)
         self.statusBar().showMessage(f"wrote {len(paths)} images to {folder}")
         return paths
 
@@ -359,7 +360,8 @@ class ViewerWindow(QMainWindow):
 
         with _Progress(self, "Writing video", last - first + 1) as progress:
             out = export_video(self.animation, path, size=size, fps=fps, first=first, last=last, codec=codec,
-                               settings=self.scene.settings, camera=self.plotter.camera, progress=progress)
+                               settings=self.scene.settings, camera=self.plotter.camera,
+                               followed=self.scene.followed, progress=progress)
         self.statusBar().showMessage(f"wrote {out}")
         return out
 
