@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from .results import written_count
+from .results import median_interval, written_count
 from .scenario import ScenarioError, parse_scenario
 from .structures import heading_vector, load_axis
 
@@ -127,7 +127,7 @@ def pressure_window(ds, window_s: float | None = None) -> tuple[int, float, str]
     A window_s given here that is shorter than one interval is refused (ValueError)."""
     sc = parse_scenario(ds.attrs["scenario"], "results scenario")
     time = ds["time"].values[:written_count(ds["time"].values)]
-    interval = float(np.median(np.diff(time))) if len(time) > 1 else sc.output.series_interval_s
+    interval = median_interval(time, sc.output.series_interval_s)
     asked = sc.loads.pressure_window_s if window_s is None else float(window_s)
     if window_s is not None and asked < interval * (1 - 1e-9):
         raise ValueError(f"window_s = {asked:g} s is shorter than the samples' interval, {interval:g} s "

@@ -120,6 +120,12 @@ def written_count(t) -> int:
     return int(np.argmax(bad)) if bad.any() else len(t)
 
 
+def median_interval(times, default: float) -> float:
+    """The median interval between successive times [s]; default with fewer than two of them."""
+    times = np.asarray(times, dtype=float)
+    return float(np.median(np.diff(times))) if len(times) > 1 else float(default)
+
+
 def nearest_sample(sample_times, t: float) -> int:
     """Index of the sample time nearest t [s] (the first of two equally near); the panel forces there are the means
     over the interval that ends at that sample."""

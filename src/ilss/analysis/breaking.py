@@ -30,6 +30,7 @@ import numpy as np
 import xarray as xr
 
 from ilss.loads import load_direction, open_results, steady_start
+from ilss.results import median_interval
 from ilss.scenario import parse_scenario
 
 
@@ -86,8 +87,7 @@ def has_bonds(ds: xr.Dataset) -> bool:
 
 def _half_sample(ds: xr.Dataset) -> float:
     """Half the median sample interval [s]: the tolerance on frame and sample times (their round-off)."""
-    t = ds["time"].values
-    return 0.5 * float(np.median(np.diff(t))) if len(t) > 1 else 1e-9
+    return 0.5 * median_interval(ds["time"].values, 2e-9)
 
 
 def _frame_span(ds: xr.Dataset, start_s: float, end_s: float | None) -> tuple[int, int]:

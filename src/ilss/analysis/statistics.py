@@ -15,6 +15,7 @@ import numpy as np
 from scipy.signal import find_peaks, welch
 
 from ilss.loads import load_direction, open_results, steady_start
+from ilss.results import median_interval
 from ilss.scenario import parse_scenario
 from ilss.structures import heading_vector
 
@@ -52,15 +53,11 @@ def _window(t, x, start_s, end_s) -> tuple[np.ndarray, np.ndarray]:
     return t[sel], x[sel]
 
 
-def _dt(t: np.ndarray) -> float:
-    return float(np.median(np.diff(t)))
-
-
 def _spectrum(t: np.ndarray, x: np.ndarray, segment_s) -> tuple[np.ndarray, np.ndarray]:
     n = len(x)
     if n < MIN_SPECTRUM_SAMPLES:
         return np.zeros(0), np.zeros(0)
-    dt = _dt(t)
+    dt = median_interval(t, np.nan)
     nperseg = max(MIN_SPECTRUM_SAMPLES, n // 4) if segment_s is None else int(round(segment_s / dt))
     nperseg = min(max(nperseg, MIN_SPECTRUM_SAMPLES), n)
     return welch(x - x.mean(), fs=1.0 / dt, nperseg=nperseg, detrend="constant", scaling="density")
@@ -89,7 +86,7 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
         nan = float("nan")
         return SignalStats(nan, nan, nan, nan, nan, nan, 0, nan, 0, nan, nan)
     mean, std = float(xw.mean()), float(xw.std())
-    distance = max(1, int(round(min_separation_s / _dt(tw)))) if n > 1 else 1
+    distance = max(1, int(round(min_separation_s / median_interval(tw, np.nan)))) if n > 1 else 1
     peaks = len(find_peaks(xw, height=mean + std, distance=distance)[0]) if n > 2 else 0
     f, psd = _spectrum(tw, xw, None)
     pos = f > 0
