@@ -83,6 +83,26 @@ def test_ship_run_writes_loads_to_the_results_file_and_csv(tmp_path):
     assert np.all(peak_p >= mean_p - 1e-9) and peak_p.max() > 0
 
 
+def test_a_run_that_ends_between_samples_and_frames_writes_its_end_state(tmp_path):
+    """3.02 s with samples every 0.05 s and frames every 1 s: a last sample (the mean over the steps after 3.0 s)
+    and a last frame at 3.02 s; the interval means times their intervals then sum to the ship's impulse."""
+    path = tmp_path / "results.nc"
+    with Simulation(scenario_from_dict(small_ship(duration=3.02))) as sim:
+        sim.reporters.append(ResultsReporter(sim, path))
+        sim.run()
+    end, impulse = sim.time, sim.structures.impulse[0].copy()
+    assert end == pytest.approx(3.02, abs=sim.dt)
+    ds = xr.open_dataset(path)
+    assert ds["frame_time"].values[-2:] == pytest.approx([3.0, end])
+    assert ds["time"].values[-3:] == pytest.approx([2.95, 3.0, end])
+    assert np.array_equal(ds["position"].values[-1], sim.x)
+    t, force = ds["time"].values, ds["structure_force"].values[:, 0]
+    assert abs(impulse[0]) > 100  # the bow is in the ice (375 N s)
+    assert (force[1:] * np.diff(t)[:, None]).sum(axis=0) == pytest.approx(impulse, rel=1e-9, abs=1e-6)
+    csv = (tmp_path / "loads_ship.csv").read_text().splitlines()
+    assert float(csv[-1].split(",")[0]) == pytest.approx(end)
+
+
 def test_a_fixed_structure_reports_its_load_along_the_ice_velocity_not_drift_plus_current():
     """The ice's velocity over the ground is ice.drift_m_s (or the current that carries ice that starts at rest);
     the current is the water's velocity over the ground, not one to add to the drift."""

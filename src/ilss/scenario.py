@@ -403,8 +403,10 @@ class Time(_Section):
 class Output(_Section):
     """What is written, and how often."""
 
-    frame_interval_s: float = Field(1.0, gt=0, description="Interval between 3D frames [s].")
-    series_interval_s: float = Field(0.1, gt=0, description="Interval between time-series samples [s].")
+    frame_interval_s: float = Field(1.0, gt=0, description="Interval between 3D frames [s]; a complete run also "
+                                    "writes its end state as a last frame.")
+    series_interval_s: float = Field(0.1, gt=0, description="Interval between time-series samples [s]; a complete "
+                                     "run that does not end on one writes a last, shorter, interval.")
     checkpoint_wall_s: float = Field(
         300.0, ge=0, description="Write a checkpoint (for --resume) every this many seconds of wall-clock time; "
         "0: only when the run is interrupted.")

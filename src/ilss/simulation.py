@@ -693,7 +693,9 @@ def _restore_signals(previous: dict) -> None:
 
 
 class ResultsReporter:
-    """Writes frames and time-series samples into the results file at the scenario's intervals."""
+    """Writes frames and time-series samples into the results file at the scenario's intervals, and a last
+    frame and sample (the mean over the steps since the one before) at the end of a complete run that does not
+    end on one."""
 
     def __init__(self, sim: Simulation, path, frame_interval_s=None, series_interval_s=None,
                  resume: dict | None = None) -> None:
@@ -710,6 +712,9 @@ class ResultsReporter:
         offsets = [None] * sim.structures.n if resume is None else resume["csv"]
         self.csv = [LoadsCsv(Path(path).parent / f"loads_{b.name}.csv", at) for b, at in
                     zip(sim.structures.bodies, offsets)]
+        self.sim = sim
+        # the steps of the last sample and frame written (a resume starts from one written)
+        self._sample_step = self._frame_step = None if resume is None else sim.step_count
 
     def outputs(self) -> dict:
         """What has been written so far (for a checkpoint)."""
@@ -717,15 +722,29 @@ class ResultsReporter:
 
     def report(self, sim: Simulation) -> None:
         if sim.step_count % self.series_every == 0:
-            loads = sim.structures.take_interval() if sim.structures.n else None
-            self.file.write_sample(sim, loads, sim.take_wall_interval() if sim.n_walls else None)
-            for k, csv in enumerate(self.csv):
-                csv.write(sim.time, loads[0][k])
-            sim.reset_overlap()  # the next sample reports the largest overlap of its own interval
+            self._write_sample(sim)
         if sim.step_count % self.frame_every == 0:
-            self.file.write_frame(sim)
+            self._write_frame(sim)
+
+    def _write_sample(self, sim: Simulation) -> None:
+        loads = sim.structures.take_interval() if sim.structures.n else None
+        self.file.write_sample(sim, loads, sim.take_wall_interval() if sim.n_walls else None)
+        for k, csv in enumerate(self.csv):
+            csv.write(sim.time, loads[0][k])
+        sim.reset_overlap()  # the next sample reports the largest overlap of its own interval
+        self._sample_step = sim.step_count
+
+    def _write_frame(self, sim: Simulation) -> None:
+        self.file.write_frame(sim)
+        self._frame_step = sim.step_count
 
     def close(self, status: str) -> None:
+        """Close the files with the run's status; a complete run's end state is written first if it is not."""
+        if status == "complete":
+            if self._sample_step != self.sim.step_count:
+                self._write_sample(self.sim)
+            if self._frame_step != self.sim.step_count:
+                self._write_frame(self.sim)
         self.file.close(status)
         for csv in self.csv:
             csv.close()
