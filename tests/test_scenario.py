@@ -48,6 +48,17 @@ def test_bad_toml_syntax():
         parse_scenario("[ice\n", "broken.toml")
 
 
+def test_a_file_not_in_utf8_or_a_results_file_is_refused_with_its_line(tmp_path):
+    latin1 = tmp_path / "latin1.toml"
+    latin1.write_bytes("[ice]\nthickness_m = 0.4\n# slope 45\xb0\n".encode("latin-1"))
+    with pytest.raises(ScenarioError, match=r"latin1.toml: line 3: byte 0xb0 is not UTF-8"):
+        load_scenario(latin1)
+    results = tmp_path / "results.nc"
+    results.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(100))
+    with pytest.raises(ScenarioError, match=r"results.nc: a results file \(HDF5\), not a scenario"):
+        load_scenario(results)
+
+
 def test_cross_field_rule_names_the_key_and_its_line():
     with pytest.raises(ScenarioError, match="s.toml, line 4: key 'ice.diameter.min_m': .*thickness_m"):
         parse_scenario("[ice]\nthickness_m = 3.0\n[ice.diameter]\nmin_m = 2.0\n", "s.toml")

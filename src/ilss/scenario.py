@@ -813,9 +813,19 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a TOML scenario file."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror}") from None
+    if data.startswith(b"\x89HDF"):
+        raise ScenarioError(f"{path}: a results file (HDF5), not a scenario; its run's scenario is its attribute "
+                            "'scenario' (ilss report reads results files)")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as err:
+        line = data[:err.start].count(b"\n") + 1
+        raise ScenarioError(f"{path}: line {line}: byte 0x{data[err.start]:02x} is not UTF-8; a scenario is a TOML "
+                            "file in UTF-8 (save it as UTF-8, e.g. a degree sign in a comment written in Latin-1)"
+                            ) from None
     return parse_scenario(text, str(path))
 
 
