@@ -3,6 +3,7 @@
 import os
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -10,7 +11,7 @@ import xarray as xr
 
 from ilss.floes import FloeSet
 from ilss.kernels import grid
-from ilss.scenario import ScenarioError
+from ilss.scenario import ScenarioError, ScenarioWarning
 from ilss.simulation import ResultsReporter, Simulation, SimulationUnstable
 from ilss.verification import make_scenario
 
@@ -129,6 +130,36 @@ def test_unstable_run_stops_with_diagnosis_and_keeps_results(tmp_path):
     ds = xr.open_dataset(path)
     assert ds.attrs["status"].startswith("unstable")
     assert ds.sizes["frame"] >= 1 and ds.sizes["sample"] >= 1
+
+
+def _sheet_onto_a_pile(held: list[str]):
+    """A 4 m x 10 m level sheet, 0.4 m thick, 1 m elements, drifting at 1 m/s towards a fixed 2 m pile 1.2 m away
+    (its held sides pass 2.75 m beside the pile)."""
+    return make_scenario({
+        "domain": {"x_min": -4.0, "x_max": 8.0, "y_min": -6.0, "y_max": 6.0, "periodic_x": False,
+                   "periodic_y": False, "z_min": -4.0, "z_max": 4.0},
+        "ice": {"field": "level", "thickness_m": 0.4, "drift_m_s": [-1.0, 0.0, 0.0],
+                "region": {"x_min": 2.2, "x_max": 6.2, "y_min": -5.0, "y_max": 5.0},
+                "level": {"element_diameter_m": 1.0, "fixed_edges": held}},
+        "structures": [{"name": "pile", "shape": {"kind": "pile", "diameter_m": 2.0}}],
+        "time": {"duration_s": 3.0}})
+
+
+def test_held_floes_driven_into_a_structure_are_warned_of_and_named_when_the_run_stops():
+    with pytest.warns(ScenarioWarning, match=r"held floes .* reach structure 'pile' at t = ") as seen:
+        sim = Simulation(_sheet_onto_a_pile(["x_min"]), threads=1)  # the edge facing the pile
+    # an element (radius 0.5 m) at (x, y) meets the pile (radius 1 m) after x - sqrt(1.5^2 - y^2) m at 1 m/s; the
+    # paths are sampled every quarter element (0.25 m)
+    x, y = sim.x[:, 0], sim.x[:, 1]
+    first = np.min(np.where(np.abs(y) < 1.5, x - np.sqrt(np.maximum(1.5 ** 2 - y ** 2, 0.0)), np.inf))
+    reached = float(str(seen[0].message).split("at t = ")[1].split(" s")[0])
+    assert first <= reached <= first + 0.25
+    with pytest.raises(SimulationUnstable, match="held floes .* press on a structure") as err:
+        sim.run()
+    assert "try time.dt_s" not in str(err.value)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ScenarioWarning)
+        Simulation(_sheet_onto_a_pile(["x_max", "y_min", "y_max"]), threads=1)  # upstream and the sides
 
 
 def test_results_file_complete(tmp_path):

@@ -17,6 +17,7 @@ import shutil
 import signal
 import threading
 import time as wallclock
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,9 +32,9 @@ from .kernels import flow as kflow
 from .kernels import structure as kstructure
 from .empirical import characteristic_length
 from .material import ice_properties
-from .scenario import Scenario, ScenarioError
+from .scenario import Scenario, ScenarioError, ScenarioWarning
 from .sheet_water import SheetWater
-from .structures import Body, StructureSet, build_bodies, clear_of_structures
+from .structures import Body, StructureSet, build_bodies, clear_of_structures, held_floes_reaching_structures
 
 
 class SimulationStopped(RuntimeError):
@@ -87,6 +88,8 @@ class Simulation:
             floes, self.concentration = generate_ice_field(sc)
             if bodies and floes.n:
                 floes, self.removed = clear_of_structures(floes, bodies)
+                for note in held_floes_reaching_structures(floes, bodies, sc.time.duration_s):
+                    warnings.warn(note, ScenarioWarning, stacklevel=2)
         else:
             self.concentration = float("nan")
         cores = numba.config.NUMBA_NUM_THREADS
@@ -592,11 +595,16 @@ class Simulation:
                             "law: raise contact.crushing_pressure_Pa or lower the speed")
         if problem:
             ts = self.timestep
+            advice = (f"try time.dt_s = {ts.contact_duration / 50:.3g} (t_c/50), a lower contact stiffness or lower "
+                      "speeds")
+            held = self.mobile[:, 0] == 0.0
+            if worst > g.max_overlap_fraction and self.structures.n and np.any(self.structure_force[held] != 0.0):
+                advice = ("held floes (ice.level.fixed_edges) press on a structure: they keep their velocity whatever "
+                          "the load, so no time step stops the overlap; hold edges that do not run into a structure")
             raise SimulationUnstable(
                 f"run unstable at t = {self.time:.6g} s (step {self.step_count}): {problem}. "
                 f"Time step dt = {self.dt:.4g} s, contact duration t_c = {ts.contact_duration:.4g} s "
-                f"({ts.contact_duration / self.dt:.1f} steps per contact); try time.dt_s = "
-                f"{ts.contact_duration / 50:.3g} (t_c/50), a lower contact stiffness or lower speeds.")
+                f"({ts.contact_duration / self.dt:.1f} steps per contact); {advice}.")
 
     # -- running ------------------------------------------------------------------
     def run(self, duration: float | None = None, progress=None) -> None:

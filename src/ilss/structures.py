@@ -76,6 +76,11 @@ class Body:
         """Unit vector of the body x axis (the heading) in the world [-]."""
         return heading_vector(self.heading_deg)
 
+    @property
+    def start_speed(self) -> float:
+        """Speed along the heading at t = 0 [m/s] (a self-propelled ship's initial speed)."""
+        return self.motion.speed_m_s if self.motion.kind == "self_propelled" else speed_at(self.motion, 0.0)
+
     def load_axis(self, scenario: Scenario) -> tuple[np.ndarray, str]:
         """The unit vector along which this body's ice load is reported, and its name (load_axis)."""
         return load_axis(self.direction, travel_sign(self.motion), scenario.ice_velocity_h())
@@ -347,8 +352,7 @@ class StructureSet(MeshSet):
         self.ref = self.ref0.copy()
         self.surge = [SurgeModel.for_body(b, scenario) if b.motion.kind == "self_propelled" else None
                       for b in bodies]
-        self.speed = np.array([b.motion.speed_m_s if b.motion.kind in ("constant", "self_propelled")
-                               else speed_at(b.motion, 0.0) for b in bodies], float)
+        self.speed = np.array([b.start_speed for b in bodies], float)
         self.vel = self.speed[:, None] * self.direction
         self.moving = [k for k, b in enumerate(bodies) if b.motion.kind != "fixed"]
         self.travelled = [0.0] * self.n  # distance along the heading since the last candidate build [m]
@@ -408,6 +412,38 @@ class StructureSet(MeshSet):
         self.peak_along[:] = -np.inf
         self.steps_summed = 0
         return out
+
+
+def held_floes_reaching_structures(floes: FloeSet, bodies: list[Body], duration_s: float) -> list[str]:
+    """A note for each structure that held floes (ice.level.fixed_edges: driven at their start velocity whatever the
+    load) reach within duration_s, moving straight at their velocity relative to the body's start velocity: their
+    positions x + (v - v_b) t at steps of at most a quarter of the smallest floe diameter touch the mesh."""
+    held = np.flatnonzero(floes.fixed_mask)
+    if not len(held) or not bodies:
+        return []
+    sub = floes.subset(held)
+    reach = sub.R + sub.r
+    step = 0.5 * float(reach.min())
+    nrm = np.zeros((sub.n, 3))
+    integrate.update_normals(sub.q / np.linalg.norm(sub.q, axis=1)[:, None], nrm)
+    notes = []
+    for body in bodies:
+        meshes = MeshSet([body], 0.0, float(reach.max()))
+        v_rel = sub.v - body.start_speed * body.direction
+        travel = float(np.linalg.norm(v_rel, axis=1).max()) * duration_s
+        for t in np.linspace(0.0, duration_s, max(2, int(math.ceil(travel / step)) + 1)):
+            x = sub.x + v_rel * t
+            ids, start, tri = meshes.candidates(x, reach)
+            gaps = kstructure.min_gaps(ids, start, tri, meshes.tri0, x, nrm, sub.R)
+            if np.any(gaps <= sub.r[ids]):
+                v = sub.v[ids[np.argmin(gaps - sub.r[ids])]]
+                notes.append(f"held floes (ice.level.fixed_edges), driven at ({v[0]:g}, {v[1]:g}, {v[2]:g}) m/s "
+                             f"whatever the load, reach structure '{body.name}' at t = {t:.3g} s: no time step "
+                             "keeps them out of it, so the run will stop as unstable; hold the edges that do not "
+                             "run into a structure (for ice drifting onto a fixed structure, the edge upstream and "
+                             "the sides)")
+                break
+    return notes
 
 
 def clear_of_structures(floes: FloeSet, bodies: list[Body], clearance: float = 0.0) -> tuple[FloeSet, int]:
