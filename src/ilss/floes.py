@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-from .scenario import Scenario, ScenarioError
+from .scenario import Ice, Scenario, ScenarioError
 
 
 def volume(R, r):
@@ -54,36 +54,37 @@ def inertia(R, r, density):
 
 
 def submerged_volume_level(R, r, draft):
-    """Submerged volume of a level floe whose bottom is ``draft`` below the water line [m^3].
+    """Submerged volume of a level floe whose bottom is ``draft`` below the water line [m^3] (scalars or arrays).
 
     Exact: core cylinder pi R^2 d plus the rim, the half-disk segment area below the
     water revolved about the axis (Pappus): A_seg(d) (R + x_c) 2 pi, plus the sphere cap
     contribution absorbed in the same revolved segment. Used to find the floating draft.
     """
-    d = min(max(draft, 0.0), 2 * r)
+    R = np.asarray(R, dtype=float)
+    r = np.asarray(r, dtype=float)
+    d = np.minimum(np.maximum(draft, 0.0), 2 * r)
     # water line at height s above the centre plane (s in [-r, r])
     s = d - r
     core = math.pi * R**2 * d
     # half-disk of radius r (x >= 0 outward from the rim circle), part below z = s:
     # area A(s) = int_{-r}^{s} sqrt(r^2 - z^2) dz, first moment in x: int (r^2 - z^2)/2 dz
-    area = 0.5 * (s * math.sqrt(max(r * r - s * s, 0.0)) + r * r * math.asin(s / r)) + math.pi * r * r / 4
+    area = 0.5 * (s * np.sqrt(np.maximum(r * r - s * s, 0.0)) + r * r * np.arcsin(s / r)) + math.pi * r * r / 4
     moment_x = 0.5 * (r * r * (s + r) - (s**3 + r**3) / 3.0)
-    return core + 2 * math.pi * (R * area + moment_x)
+    return (core + 2 * math.pi * (R * area + moment_x))[()]
 
 
 def floating_draft(R, r, density_ice, density_water):
-    """Draft d of a level floe in calm water: V_sub(d) = (rho_i/rho_w) V, by bisection [m]."""
-    target = density_ice / density_water * float(volume(R, r))
-    if target >= float(volume(R, r)):
-        return 2 * r
-    lo, hi = 0.0, 2 * r
+    """Draft d of level floes in calm water: V_sub(d) = (rho_i/rho_w) V, by 80 bisection steps per floe; 2r where
+    rho_i >= rho_w [m] (R, r scalars or arrays)."""
+    R, r = np.broadcast_arrays(np.asarray(R, dtype=float), np.asarray(r, dtype=float))
+    full = volume(R, r)
+    target = density_ice / density_water * full
+    lo, hi = np.zeros_like(r), 2 * r
     for _ in range(80):
         mid = 0.5 * (lo + hi)
-        if submerged_volume_level(R, r, mid) < target:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+        below = submerged_volume_level(R, r, mid) < target
+        lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+    return np.where(target >= full, 2 * r, 0.5 * (lo + hi))[()]
 
 
 @dataclass
@@ -156,6 +157,10 @@ class FloeSet:
         return 2 * (self.R + self.r)
 
 
+#: spawn key of the floe thicknesses' random stream (SeedSequence(seed, spawn_key=(1,))), apart from the field's
+#: (default_rng(seed)), so a thickness distribution leaves the diameters and positions as they are
+THICKNESS_STREAM = 1
+
 #: the names in ilss.packing's messages and the scenario keys they stand for
 _FIELD_KEYS = (("fill_min_diameter_m", "ice.diameter.fill_min_m"), ("fill_max_diameter_m", "ice.diameter.max_m"),
                ("dmin_m", "ice.diameter.min_m"), ("dmax_m", "ice.diameter.max_m"),
@@ -180,7 +185,7 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
     rng = np.random.default_rng(scenario.seed)
     d = ice.diameter
     full = (x0, x1, y0, y1) == (dom.x_min, dom.x_max, dom.y_min, dom.y_max)
-    fill = d.fill_min_m if d.fill_min_m is not None else max(ice.thickness_m, 0.5 * d.min_m)
+    fill = d.fill_min_m if d.fill_min_m is not None else max(ice.thickness_range[1], 0.5 * d.min_m)
     try:
         diam = sample_diameters(rng, d.distribution, d.mean_m, d.spread_m, d.min_m, d.max_m,
                                 ice.concentration * (x1 - x0) * (y1 - y0))
@@ -193,22 +198,50 @@ def generate_ice_field(scenario: Scenario) -> tuple[FloeSet, float]:
         raise ScenarioError(f"ice field (ice.diameter, ice.concentration, ice.region): {text}") from err
     order = spatial_order(packed.centres, packed.diameters, x0, y0)
     centres, diameters = packed.centres[order], packed.diameters[order]
-    r = ice.thickness_m / 2
+    n = len(diameters)
+    r = floe_thickness(scenario, n) / 2
     R = np.maximum(diameters / 2 - r, 0.0)
-    n = len(R)
-    z = ice.z_m
-    if z is None:
-        if scenario.water.enabled and n:
-            z = -floating_draft(float(np.median(R)), r, ice.density_kg_m3, scenario.water.density_kg_m3) + r
-        else:
-            z = r
-    x = np.column_stack([centres, np.full(n, z)])
+    x = np.column_stack([centres, start_height(scenario, R, r)])
     v = np.tile(np.asarray(ice.drift_m_s, dtype=float), (n, 1))
     q = w = None
     if scenario.water.enabled and ice.z_m is None and scenario.water.waves.height_m > 0:
         q, w = _ride_waves(scenario, x, v)
     floes = FloeSet.from_arrays(R, r, ice.density_kg_m3, x, q=q, v=v, w=w)
     return floes, packed.concentration
+
+
+def floe_thickness(scenario: Scenario, n: int) -> np.ndarray:
+    """The thickness h [m] of each of n floes: ice.thickness_m, or where it varies n draws of
+    ice.thickness_distribution within ice.thickness_range, from the random stream THICKNESS_STREAM of the seed."""
+    from .packing import truncated_sampler
+
+    ice = scenario.ice
+    if not ice.thickness_varies:
+        return np.full(n, ice.thickness_m)
+    rng = np.random.default_rng(np.random.SeedSequence(scenario.seed, spawn_key=(THICKNESS_STREAM,)))
+    draw, _, _ = truncated_sampler(rng, ice.thickness_distribution, ice.thickness_m, ice.thickness_spread_m,
+                                   *ice.thickness_range, "floe thickness")
+    return draw(n)
+
+
+def thickness_statistics(ice: Ice) -> tuple[float, float]:
+    """Mean and standard deviation [m] of the floes' thickness that floe_thickness draws (ilss.packing.
+    truncated_moments): ice.thickness_m and 0 where it does not vary."""
+    from .packing import truncated_moments
+
+    return truncated_moments(ice.thickness_distribution, ice.thickness_m, ice.thickness_spread_m,
+                             *ice.thickness_range)
+
+
+def start_height(scenario: Scenario, R: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Initial centre heights z [m]: ice.z_m; else with water r - d, d each floe's calm-water draft
+    (floating_draft); without water r (resting on z = 0)."""
+    ice = scenario.ice
+    if ice.z_m is not None:
+        return np.full(len(R), ice.z_m)
+    if scenario.water.enabled:
+        return r - floating_draft(R, r, ice.density_kg_m3, scenario.water.density_kg_m3)
+    return r.copy()
 
 
 def spatial_order(centres, diameters, x0, y0):

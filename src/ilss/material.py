@@ -56,7 +56,10 @@ def youngs_modulus_from_brine(vb_ppt: float) -> float:
 
 
 def ice_properties(scenario: Scenario) -> IceProperties:
-    """The scenario's ice properties, with the brine-volume relations filling what is not given."""
+    """The scenario's ice properties, with the brine-volume relations filling what is not given; the thickness is
+    the floes' mean where it varies (ilss.floes.thickness_statistics)."""
+    from .floes import thickness_statistics
+
     ice = scenario.ice
     mat = ice.material
     vb = None
@@ -69,4 +72,4 @@ def ice_properties(scenario: Scenario) -> IceProperties:
     if E is None:
         E = youngs_modulus_from_brine(vb) if vb is not None else scenario.contact.youngs_modulus_Pa
     return IceProperties(float(sigma_f), float(mat.compressive_strength_Pa), float(E), float(mat.poisson_ratio),
-                         float(ice.density_kg_m3), float(ice.thickness_m), vb)
+                         float(ice.density_kg_m3), float(thickness_statistics(ice)[0]), vb)

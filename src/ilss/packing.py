@@ -54,6 +54,7 @@ the same seed gives bit-identical output.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from math import erf, sqrt
 
@@ -68,6 +69,9 @@ __all__ = [
     "PackingResult",
     "place_disks",
     "sample_diameters",
+    "truncated_moments",
+    "truncated_sampler",
+    "truncated_support",
 ]
 
 HEX_PACKING_LIMIT = float(np.pi / (2.0 * np.sqrt(3.0)))
@@ -158,42 +162,13 @@ def sample_diameters(
         _check_count(k)
         return np.full(k, mean_m, dtype=np.float64)
 
+    draw, lo, hi = truncated_sampler(rng, distribution, mean_m, spread_m, dmin_m, dmax_m, "diameters")
     if distribution == "uniform":
-        lo, hi = max(mean_m - spread_m, dmin_m), min(mean_m + spread_m, dmax_m)
-        if lo <= 0.0 or hi <= lo:
-            raise ValueError(
-                f"uniform diameters: support [{mean_m - spread_m}, {mean_m + spread_m}] m intersected "
-                f"with [{dmin_m}, {dmax_m}] m must be a positive interval"
-            )
         area_per = 0.25 * np.pi * (hi**3 - lo**3) / (3.0 * (hi - lo))
-
-        def draw(m: int) -> np.ndarray:
-            return rng.uniform(lo, hi, m)
     else:
-        sigma2 = np.log1p((spread_m / mean_m) ** 2)
-        mu = np.log(mean_m) - 0.5 * sigma2
-        sigma = np.sqrt(sigma2)
-        lo, hi = max(dmin_m, np.finfo(float).tiny), dmax_m
-        # acceptance of the truncation, by a quick deterministic estimate
-        z_lo = (np.log(lo) - mu) / sigma
-        z_hi = (np.log(hi) - mu) / sigma
-        acc = 0.5 * (erf(z_hi / sqrt(2.0)) - erf(z_lo / sqrt(2.0)))
-        if acc < 1e-6:
-            raise ValueError(
-                f"lognormal diameters: [{dmin_m}, {dmax_m}] m holds almost none of the distribution "
-                f"(mean {mean_m} m, std {spread_m} m)"
-            )
+        mu, sigma2 = _lognormal_parameters(mean_m, spread_m)
         area_per = 0.25 * np.pi * np.exp(2 * mu + 2 * sigma2)
         area_per = min(max(area_per, 0.25 * np.pi * lo**2), 0.25 * np.pi * hi**2)
-
-        def draw(m: int) -> np.ndarray:
-            out = np.empty(0)
-            while out.size < m:
-                need = m - out.size
-                v = rng.lognormal(mu, sigma, int(need / acc * 1.05) + 16)
-                v = v[(v >= lo) & (v <= hi)]
-                out = np.concatenate([out, v])
-            return out[:m]
 
     parts: list[np.ndarray] = []
     have = 0.0
@@ -214,6 +189,83 @@ def sample_diameters(
     elif total - before <= float(cum[k]) - total:
         d = d[:k]
     return np.sort(d)[::-1].copy()
+
+
+def _lognormal_parameters(mean_m: float, spread_m: float) -> tuple[float, float]:
+    """(mu, sigma^2) of ln X for a lognormal X of arithmetic mean m and standard deviation s [m]:
+    sigma^2 = ln(1 + (s/m)^2), mu = ln m - sigma^2/2."""
+    sigma2 = np.log1p((spread_m / mean_m) ** 2)
+    return np.log(mean_m) - 0.5 * sigma2, sigma2
+
+
+def _lognormal_partial_moment(mu: float, sigma: float, lo: float, hi: float, k: int) -> float:
+    """E[X^k; lo <= X <= hi] for ln X ~ N(mu, sigma^2): exp(k mu + k^2 sigma^2/2) (Phi(b - k sigma) - Phi(a - k sigma)),
+    a, b = (ln lo - mu)/sigma, (ln hi - mu)/sigma [m^k]; k = 0 is the probability of [lo, hi]."""
+    z_lo = (np.log(lo) - mu) / sigma - k * sigma
+    z_hi = (np.log(hi) - mu) / sigma - k * sigma
+    return float(np.exp(k * mu + 0.5 * (k * sigma) ** 2)) * 0.5 * (erf(z_hi / sqrt(2.0)) - erf(z_lo / sqrt(2.0)))
+
+
+def truncated_support(distribution: str, mean_m: float, spread_m: float, lo_m: float, hi_m: float,
+                      what: str) -> tuple[float, float]:
+    """The interval (lo, hi) [m] that the ``"uniform"`` (U(mean - spread, mean + spread)) or ``"lognormal"``
+    (arithmetic mean ``mean_m``, standard deviation ``spread_m``) distribution truncated to [``lo_m``, ``hi_m``] draws
+    from; a ValueError, naming the values ``what``, where that holds (almost) nothing of it."""
+    if distribution == "uniform":
+        lo, hi = max(mean_m - spread_m, lo_m), min(mean_m + spread_m, hi_m)
+        if lo <= 0.0 or hi <= lo:
+            raise ValueError(
+                f"uniform {what}: support [{mean_m - spread_m}, {mean_m + spread_m}] m intersected "
+                f"with [{lo_m}, {hi_m}] m must be a positive interval"
+            )
+        return lo, hi
+    mu, sigma2 = _lognormal_parameters(mean_m, spread_m)
+    lo, hi = max(lo_m, np.finfo(float).tiny), hi_m
+    if _lognormal_partial_moment(mu, np.sqrt(sigma2), lo, hi, 0) < 1e-6:
+        raise ValueError(
+            f"lognormal {what}: [{lo_m}, {hi_m}] m holds almost none of the distribution "
+            f"(mean {mean_m} m, std {spread_m} m)"
+        )
+    return lo, hi
+
+
+def truncated_sampler(rng: np.random.Generator, distribution: str, mean_m: float, spread_m: float, lo_m: float,
+                      hi_m: float, what: str) -> tuple[Callable[[int], np.ndarray], float, float]:
+    """(draw, lo, hi): draw(m) gives m values [m] of the distribution truncated to [``lo_m``, ``hi_m``]
+    (truncated_support, whose interval is (lo, hi)); draws outside are redrawn."""
+    lo, hi = truncated_support(distribution, mean_m, spread_m, lo_m, hi_m, what)
+    if distribution == "uniform":
+        return (lambda m: rng.uniform(lo, hi, m)), lo, hi
+    mu, sigma2 = _lognormal_parameters(mean_m, spread_m)
+    sigma = np.sqrt(sigma2)
+    acc = _lognormal_partial_moment(mu, sigma, lo, hi, 0)  # the share of the draws kept
+
+    def draw(m: int) -> np.ndarray:
+        out = np.empty(0)
+        while out.size < m:
+            need = m - out.size
+            v = rng.lognormal(mu, sigma, int(need / acc * 1.05) + 16)
+            v = v[(v >= lo) & (v <= hi)]
+            out = np.concatenate([out, v])
+        return out[:m]
+
+    return draw, lo, hi
+
+
+def truncated_moments(distribution: str, mean_m: float, spread_m: float, lo_m: float,
+                      hi_m: float) -> tuple[float, float]:
+    """Mean and standard deviation [m] of what truncated_sampler draws: ``"fixed"`` (or no spread) mean_m and 0;
+    uniform on its interval (lo, hi): (lo + hi)/2 and (hi - lo)/sqrt(12); lognormal: M1/M0 and sqrt(M2/M0 - (M1/M0)^2)
+    with M_k = E[X^k; lo <= X <= hi] (_lognormal_partial_moment)."""
+    if distribution == "fixed" or spread_m == 0.0:
+        return mean_m, 0.0
+    lo, hi = truncated_support(distribution, mean_m, spread_m, lo_m, hi_m, "values")
+    if distribution == "uniform":
+        return 0.5 * (lo + hi), (hi - lo) / sqrt(12.0)
+    mu, sigma2 = _lognormal_parameters(mean_m, spread_m)
+    m0, m1, m2 = (_lognormal_partial_moment(mu, np.sqrt(sigma2), lo, hi, k) for k in range(3))
+    mean = m1 / m0
+    return mean, sqrt(max(m2 / m0 - mean * mean, 0.0))
 
 
 def _check_count(n: int) -> None:

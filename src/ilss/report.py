@@ -126,7 +126,7 @@ def _scenario_section(sc) -> str:
                    f"z {_num(d.z_min)} to {_num(d.z_max)} m; periodic x: {d.periodic_x}, y: {d.periodic_y}; "
                    f"{len(d.walls)} wall(s)"],
         ["ice concentration", _num(ice.concentration)],
-        ["ice thickness", f"{_num(ice.thickness_m)} m"],
+        ["ice thickness", _thickness(ice)],
         ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
                           f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
         ["ice region", region],
@@ -150,6 +150,15 @@ def _scenario_section(sc) -> str:
         body += _NO_STRUCTURES
     body += f"<details><summary>scenario (TOML)</summary><pre>{_e(sc.to_toml())}</pre></details>"
     return _section("scenario", "Scenario", body)
+
+
+def _thickness(ice) -> str:
+    """The report's ice thickness: 'h m', or the floes' distribution like the diameter's (mean, spread, range)."""
+    if not ice.thickness_varies:
+        return f"{_num(ice.thickness_m)} m"
+    lo, hi = ice.thickness_range
+    return (f"{_e(ice.thickness_distribution)}: mean {_num(ice.thickness_m)} m, spread "
+            f"{_num(ice.thickness_spread_m)} m, {_num(lo)} to {_num(hi)} m")
 
 
 def _histories_section(ds, names, starts) -> str:

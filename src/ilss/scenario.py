@@ -120,11 +120,12 @@ class Diameter(_Section):
     )
     mean_m: float = Field(6.0, gt=0, description="Mean outer diameter [m].")
     spread_m: float = Field(2.0, ge=0, description="Half-width (uniform) or standard deviation (lognormal) [m].")
-    min_m: float = Field(2.0, gt=0, description="Smallest diameter [m]; at least the thickness (D = h is a sphere).")
+    min_m: float = Field(2.0, gt=0, description="Smallest diameter [m]; at least the thickest floe (D = h is a "
+                         "sphere).")
     max_m: float = Field(15.0, gt=0, description="Largest diameter [m].")
     fill_min_m: float | None = Field(
         None, gt=0, description="Smallest floe that may fill the voids between floes when the concentration is "
-        "above random jamming (about 0.84) [m]; default: max(thickness, min_m/2)."
+        "above random jamming (about 0.84) [m]; at least the thickest floe; default: max(thickest floe, min_m/2)."
     )
 
     @model_validator(mode="after")
@@ -235,34 +236,103 @@ class Bonds(_Section):
 
 
 class Ice(_Section):
-    """The ice: a broken field of floes (one thickness, a distribution of diameters), a level sheet of bonded
-    disks, or irregular floes of bonded disks."""
+    """The ice: a broken field of floes (distributions of diameter and thickness), a level sheet of bonded disks,
+    or irregular floes of bonded disks."""
+
+    THICKNESS_MIN_FRACTION: ClassVar[float] = 0.25  # default thickness_min_m / thickness_m
+    THICKNESS_MAX_SPREADS: ClassVar[float] = 4.0  # default (thickness_max_m - thickness_m) / thickness_spread_m
 
     field: Literal["floes", "level", "bonded_floes"] = Field(
         "floes", description="floes: separate disk floes; level: a bonded sheet (ice.level); bonded_floes: "
         "irregular floes (Voronoi cells of the diameter distribution) each made of bonded disks.")
     concentration: float = Field(0.6, gt=0, le=0.92, description="Target area concentration [-].")
-    thickness_m: float = Field(0.5, gt=0, le=20, description="Floe thickness h = 2r [m].")
+    thickness_m: float = Field(
+        0.5, gt=0, le=20, description="Floe thickness h = 2r [m]; with a thickness_distribution, the arithmetic mean "
+        "of the distribution before its truncation to thickness_min_m .. thickness_max_m.")
+    thickness_distribution: Literal["fixed", "uniform", "lognormal"] = Field(
+        "fixed", description="Distribution of the floe thickness (field = 'floes' only): fixed: every floe "
+        "thickness_m; uniform: U(thickness_m - spread, thickness_m + spread); lognormal: arithmetic mean thickness_m "
+        "and standard deviation thickness_spread_m. Truncated to [thickness_min_m, thickness_max_m] (a draw outside "
+        "is drawn again), independent of the diameter, from a random stream of its own: the floes' diameters and "
+        "positions are those of the fixed thickness (unless the default diameter.fill_min_m, which follows the "
+        "thickest floe, changes).")
+    thickness_spread_m: float = Field(
+        0.0, ge=0, le=20, description="Half-width (uniform) or standard deviation (lognormal) of the floe thickness "
+        "[m]; 0: every floe thickness_m.")
+    thickness_min_m: float | None = Field(
+        None, gt=0, le=20, description="Thinnest floe [m]; default: thickness_m/4, which cuts off less than 0.5 % of "
+        "a lognormal of coefficient of variation (spread/mean) up to 0.5; thinner floes cost time: the time step goes "
+        "with the thinnest, lightest floe against the stiffest, as sqrt(h_min/h_max).")
+    thickness_max_m: float | None = Field(
+        None, gt=0, le=20, description="Thickest floe [m]; default: thickness_m + 4 thickness_spread_m, which cuts "
+        "off less than 1 % of a lognormal of coefficient of variation up to 1 (and bounds its long tail, so that "
+        "D >= h is checked before any floe is drawn). A floe may not be thicker than its diameter: a thickest "
+        "possible floe above diameter.min_m is refused (no floe's thickness is cut to its diameter).")
     density_kg_m3: float = Field(920.0, gt=100, le=1000, description="Ice density [kg/m^3].")
     diameter: Diameter = Field(default_factory=Diameter)
     region: Region = Field(default_factory=Region)
     drift_m_s: Vector3 = Field([0.0, 0.0, 0.0], description="Initial velocity of every floe [m/s].")
     z_m: float | None = Field(
-        None, description="Initial height of the floe centres [m]; default: the floating draft in calm water."
+        None, description="Initial height of the floe centres [m]; default: each floe at its own floating draft in "
+        "calm water."
     )
     material: Material = Field(default_factory=Material)
     level: LevelIce = Field(default_factory=LevelIce)
     bonds: Bonds = Field(default_factory=Bonds)
 
+    @property
+    def thickness_varies(self) -> bool:
+        """Whether the floes' thickness is drawn from a distribution (thickness_spread_m > 0)."""
+        return self.thickness_distribution != "fixed" and self.thickness_spread_m > 0
+
+    @property
+    def thickness_range(self) -> tuple[float, float]:
+        """(thinnest, thickest) floe [m]: thickness_m twice, or the interval the distribution is truncated to
+        (ilss.packing.truncated_support) within thickness_min_m .. thickness_max_m (their defaults h/4, h + 4 s)."""
+        h, s = self.thickness_m, self.thickness_spread_m
+        if not self.thickness_varies:
+            return h, h
+        from .packing import truncated_support
+
+        lo = self.THICKNESS_MIN_FRACTION * h if self.thickness_min_m is None else self.thickness_min_m
+        hi = h + self.THICKNESS_MAX_SPREADS * s if self.thickness_max_m is None else self.thickness_max_m
+        return truncated_support(self.thickness_distribution, h, s, lo, hi, "floe thickness")
+
     @model_validator(mode="after")
     def _size(self) -> Ice:
+        thickest = self._checked_thickness_range()[1]
         if self.field != "floes" and self.level.element_diameter_m < self.thickness_m:
             raise ValueError("level.element_diameter_m must be at least thickness_m (D = h is a sphere)")
-        if self.diameter.min_m < self.thickness_m:
-            raise ValueError("diameter.min_m must be at least thickness_m (D = h is a sphere)")
-        if self.diameter.fill_min_m is not None and self.diameter.fill_min_m < self.thickness_m:
-            raise ValueError("diameter.fill_min_m must be at least thickness_m")
+        if self.diameter.min_m < thickest:
+            raise ValueError(
+                f"thickness_max_m must be at most diameter.min_m = {self.diameter.min_m:g} m (a floe may not be "
+                f"thicker than its diameter): the thickest floe would be {thickest:g} m; lower thickness_max_m or "
+                "thickness_spread_m, or raise diameter.min_m" if self.thickness_varies else
+                "diameter.min_m must be at least thickness_m (D = h is a sphere)")
+        if self.diameter.fill_min_m is not None and self.diameter.fill_min_m < thickest:
+            raise ValueError(f"diameter.fill_min_m must be at least the thickest floe, {thickest:g} m")
         return self
+
+    def _checked_thickness_range(self) -> tuple[float, float]:
+        """thickness_range, after the thickness distribution's own checks (a ValueError that begins with the key)."""
+        h, s = self.thickness_m, self.thickness_spread_m
+        if s > 0 and self.field != "floes":
+            raise ValueError(f"thickness_spread_m must be 0 with field = {self.field!r}: a level sheet or bonded "
+                             "floes have one thickness, thickness_m (a thickness distribution is for field = 'floes')")
+        if s > 0 and self.thickness_distribution == "fixed":
+            raise ValueError("thickness_spread_m > 0 needs thickness_distribution = 'uniform' or 'lognormal' "
+                             "(fixed: every floe thickness_m)")
+        if self.thickness_distribution == "uniform" and s >= h:
+            raise ValueError(f"thickness_spread_m must be less than thickness_m = {h:g} m with thickness_distribution "
+                             "= 'uniform' (its thinnest floe is thickness_m - thickness_spread_m)")
+        if self.thickness_min_m is not None and self.thickness_min_m > h:
+            raise ValueError(f"thickness_min_m must be at most thickness_m = {h:g} m")
+        if self.thickness_max_m is not None and self.thickness_max_m < h:
+            raise ValueError(f"thickness_max_m must be at least thickness_m = {h:g} m")
+        try:
+            return self.thickness_range
+        except ValueError as err:
+            raise ValueError(f"thickness_min_m and thickness_max_m leave no thickness to draw: {err}") from None
 
 
 class Waves(_Section):

@@ -1,11 +1,11 @@
 """The design formulas applied to a scenario: inputs taken from it, the ``ilss formulas`` table, the report rows.
 
-Inputs: h, sigma_f, sigma_c, E, nu and rho_i from ilss.material.ice_properties (the scenario's
-[ice.material]); rho_w, g; mu = the structure's friction (default contact.friction_ice_structure);
-mu_i = contact.friction_ice_ice. Speed: through the ice, |u - v_ice . e| for a moving structure (u its speed
-along its heading e: measured over the steady window where a run gives it, else the constant speed, a speed
-table's mean over the steady window, or a self-propelled ship's initial speed), |v_ice| for a fixed one; v_ice
-is the ice's horizontal velocity over the ground, ice.drift_m_s, or where the ice starts at rest
+Inputs: h (the floes' mean thickness where it varies), sigma_f, sigma_c, E, nu and rho_i from
+ilss.material.ice_properties (the scenario's [ice.material]); rho_w, g; mu = the structure's friction (default
+contact.friction_ice_structure); mu_i = contact.friction_ice_ice. Speed: through the ice, |u - v_ice . e| for a
+moving structure (u its speed along its heading e: measured over the steady window where a run gives it, else the
+constant speed, a speed table's mean over the steady window, or a self-propelled ship's initial speed), |v_ice| for a
+fixed one; v_ice is the ice's horizontal velocity over the ground, ice.drift_m_s, or where the ice starts at rest
 water.current_m_s, which carries it (Scenario.ice_velocity_h). Methods by shape kind:
 
 - icebreaker, file (ship hulls): Lindqvist and Riska. The icebreaker's L, B, T and angles are its
@@ -250,11 +250,21 @@ def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
 def broken_ice_note(scenario: Scenario) -> str:
-    """Why the formulas do not apply to a field of broken ice ('' for level ice)."""
-    if scenario.ice.field != "floes":
+    """Why the formulas do not apply to a field of broken ice, and which thickness they take where the floes'
+    varies ('' for level ice)."""
+    from ..floes import thickness_statistics
+
+    ice = scenario.ice
+    if ice.field != "floes":
         return ""
-    return (f"the formulas are for level ice; this scenario's ice is broken (floes at concentration "
-            f"{scenario.ice.concentration:g}), so its DEM loads are expected to be lower")
+    note = (f"the formulas are for level ice; this scenario's ice is broken (floes at concentration "
+            f"{ice.concentration:g}), so its DEM loads are expected to be lower")
+    if not ice.thickness_varies:
+        return note
+    mean, std = thickness_statistics(ice)
+    lo, hi = ice.thickness_range
+    return (f"{note}. The floes' thickness varies ({ice.thickness_distribution}, mean {mean:.3g} m, std {std:.3g} m, "
+            f"{lo:.3g} to {hi:.3g} m): the formulas take the mean, h = {mean:.3g} m")
 
 
 def print_formulas(scenario: Scenario, console, base_dir: Path | None = None) -> None:
