@@ -2,6 +2,7 @@
 configured flexural strength, a floating sheet at rest, the calibration formulas, and bookkeeping."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -629,3 +630,22 @@ def test_salinity_and_temperature_give_the_brine_volume_strength_and_modulus():
     for t in (-0.2, -30.0):
         with pytest.raises(ScenarioError, match=r"ice.material.temperature_C.*(-22.9|-0.5)"):
             _dry({"material": {"salinity_ppt": 5.0, "temperature_C": t}})
+
+
+@pytest.mark.parametrize("key, value, why", [("flexural_strength_Pa", 0.5, "far below"),
+                                              ("compressive_strength_Pa", 2.0, "far below"),
+                                              ("youngs_modulus_Pa", 1.0, "far below"),
+                                              ("youngs_modulus_Pa", 5e12, "far above")])
+def test_a_strength_or_modulus_in_the_wrong_unit_is_warned_of(key, value, why):
+    """0.5 Pa for 0.5 MPa, 1 Pa for 1 GPa: outside what ice has, named with its key."""
+    import warnings
+
+    from ilss.material import ice_properties
+    from ilss.scenario import ScenarioWarning
+
+    with pytest.warns(ScenarioWarning, match=re.escape(f"ice.material.{key} = {value:g} Pa is {why} what ice has")):
+        ice_properties(_dry({"material": {"flexural_strength_Pa": SIGMA_F, key: value}}))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ScenarioWarning)
+        ice_properties(_dry())  # 0.5 MPa, 2 MPa, the module's E
+

@@ -18,9 +18,15 @@ Young's modulus (``contact.youngs_modulus_Pa``), so bonds and contacts share one
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioWarning
+
+#: (key, lowest, highest plausible value [Pa], what ice has): outside, a value is most likely in the wrong unit
+PLAUSIBLE = (("flexural_strength_Pa", 5e4, 5e6, "0.2-1 MPa, e.g. 0.5e6"),
+             ("compressive_strength_Pa", 1e5, 5e7, "1-10 MPa, e.g. 2.0e6"),
+             ("youngs_modulus_Pa", 1e7, 5e10, "1-10 GPa, e.g. 5.0e9"))
 
 
 @dataclass(frozen=True)
@@ -71,5 +77,20 @@ def ice_properties(scenario: Scenario) -> IceProperties:
     E = mat.youngs_modulus_Pa
     if E is None:
         E = youngs_modulus_from_brine(vb) if vb is not None else scenario.contact.youngs_modulus_Pa
-    return IceProperties(float(sigma_f), float(mat.compressive_strength_Pa), float(E), float(mat.poisson_ratio),
-                         float(ice.density_kg_m3), float(thickness_statistics(ice)[0]), vb)
+    props = IceProperties(float(sigma_f), float(mat.compressive_strength_Pa), float(E), float(mat.poisson_ratio),
+                          float(ice.density_kg_m3), float(thickness_statistics(ice)[0]), vb)
+    for note in implausible(props):
+        warnings.warn(note, ScenarioWarning, stacklevel=2)
+    return props
+
+
+def implausible(props: IceProperties) -> list[str]:
+    """A note for each strength or modulus outside the range ice has (PLAUSIBLE): given in MPa or GPa for Pa?"""
+    notes = []
+    for key, low, high, typical in PLAUSIBLE:
+        value = getattr(props, key)
+        if not low <= value <= high:
+            notes.append(f"ice.material.{key} = {value:g} Pa is {'far below' if value < low else 'far above'} what "
+                         f"ice has ({typical} Pa): is it in Pa? (Young's modulus without a value of its own is "
+                         "contact.youngs_modulus_Pa)")
+    return notes
