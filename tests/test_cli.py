@@ -266,6 +266,7 @@ def test_a_sweep_whose_cases_fail_exits_non_zero(tmp_path, capsys):
     assert main(["sweep", str(sweep), "-o", str(tmp_path / "out"), "--workers", "1"]) == 1
     out = capsys.readouterr()
     assert "1 of 1 cases failed" in out.err and (tmp_path / "out" / "sweep.nc").is_file()
+    assert "  failed: seed=1: " in out.err and "none.stl" in out.err  # the case and why, on the terminal
     assert "Ice resistance of each case" in out.out and "│ 1    │ failed │ nan" in out.out  # its row in the table
 
 

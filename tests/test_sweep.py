@@ -304,6 +304,22 @@ def test_load_sweep_errors_name_the_file_and_the_key(tmp_path, parameters, words
         assert word in message, message
 
 
+def test_a_sweep_with_cases_that_are_not_valid_scenarios_is_refused_before_any_runs(tmp_path):
+    """Each value is valid on its own; together with the base (elements 0.8 m wide) a 1.2 m thickness is not, and the
+    refusal names each such case and why."""
+    base = tiny_ship()
+    base["ice"] = {**base["ice"], "field": "level", "level": {"element_diameter_m": 0.8}}
+    path = write_sweep(tmp_path, {"thickness_m": [0.3, 1.2, 1.5], "seed": [1, 2]}, base=base)
+    with pytest.raises(ScenarioError) as err:
+        load_sweep(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: 4 of 6 cases are not valid scenarios, so none was run")
+    for case in ("thickness_m=1.2,seed=1", "thickness_m=1.5,seed=2"):
+        assert f"case {case}" in message
+    assert "element_diameter_m must be at least thickness_m" in message and "thickness_m=0.3" not in message
+    assert not (tmp_path / "out").exists()
+
+
 def test_load_sweep_errors_in_the_base_and_run_tables(tmp_path):
     path = tmp_path / "s.toml"
     (tmp_path / "ship.toml").write_text(tomli_w.dumps(tiny_ship()))

@@ -331,12 +331,7 @@ def _command(args) -> int:
             plots = plot_sweep(ds, out)
             _print_sweep(ds)
             print(f"wrote {out / 'sweep.nc'} and {', '.join(str(p) for p in plots)}")
-            failed = int((ds["status"].values == "failed").sum())
-            if failed:
-                print(f"error: {failed} of {ds['status'].size} cases failed (their errors: the 'error' variable of "
-                      f"{out / 'sweep.nc'}); running the sweep again retries them", file=sys.stderr)
-                return 1
-            return 0
+            return _report_failed_cases(ds, out / "sweep.nc")
         if args.command == "view":
             return _view(Path(args.file))
         if args.command == "export":
@@ -477,6 +472,20 @@ def _print_sweep(ds) -> None:
         table.add_row(*(escape(str(k)) for k in keys), str(row["status"]), f"{row['steady_start_s']:.1f}",
                       *(f"{row[n] / 1e3:.4g}" for n in names[1:]))
     Console(width=None if sys.stdout.isatty() else 160).print(table)
+
+
+def _report_failed_cases(ds, saved: Path) -> int:
+    """Each failed case of a sweep and the first line of its error on stderr; 1 if any failed, else 0."""
+    import numpy as np
+
+    failed = ds["status"].values == "failed"
+    for index in zip(*np.nonzero(failed)):
+        case = ",".join(f"{d}={ds[d].values[i]}" for d, i in zip(ds["status"].dims, index)) or "base"
+        print(f"  failed: {case}: {str(ds['error'].values[index]).splitlines()[0]}", file=sys.stderr)
+    if failed.any():
+        print(f"error: {int(failed.sum())} of {failed.size} cases failed (their errors: above and the 'error' variable "
+              f"of {saved}); running the sweep again retries them", file=sys.stderr)
+    return int(failed.any())
 
 
 def _breaking_line(results: Path, start: float | None) -> str:

@@ -227,7 +227,28 @@ def load_sweep(path) -> Sweep:
         for value in values:
             _check_value(base, name, path_of, value, f"{at}: key 'parameters.{name}' = {value!r}")
         parameters[name] = values
-    return Sweep(path, base, parameters, base_dir, run)
+    sweep = Sweep(path, base, parameters, base_dir, run)
+    _check_cases(sweep)
+    return sweep
+
+
+#: at most this many invalid cases are named when a sweep is refused
+SHOWN_INVALID = 5
+
+
+def _check_cases(sweep: Sweep) -> None:
+    """Refuse a sweep with a case that is not a valid scenario (a value that clashes with the base or with another
+    parameter's, e.g. a thickness above the element size), naming the cases and why, before any case runs."""
+    bad = []
+    for case in cases(sweep):
+        try:
+            scenario_from_dict(case["scenario"], f"case {case['name']}")
+        except ScenarioError as err:
+            bad.append(str(err))
+    if bad:
+        more = f"; and {len(bad) - SHOWN_INVALID} more" if len(bad) > SHOWN_INVALID else ""
+        raise ScenarioError(f"{sweep.path}: {len(bad)} of {len(cases(sweep))} cases are not valid scenarios, so "
+                            f"none was run: {'; '.join(bad[:SHOWN_INVALID])}{more}")
 
 
 def _fmt(value) -> str:
