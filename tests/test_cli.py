@@ -17,6 +17,15 @@ def test_version(capsys):
     assert __version__ in capsys.readouterr().out
 
 
+def test_check_of_a_level_sheet_says_its_elements_material_and_what_sets_the_time_step(capsys):
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    assert main(["check", str(examples / "pile_in_level_ice.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "elements 0.6 m wide covering" in out and "floes at" not in out
+    assert "(t_c/30 of contacts with structures and walls, t_c = " in out  # the pile's stiffer contacts
+    assert "ice: sigma_f 0.4 MPa, sigma_c 1.5 MPa, E 0.5 GPa, nu 0.3; 1342 bonds" in out
+
+
 def test_check_valid_and_invalid(tmp_path, capsys):
     good = tmp_path / "good.toml"
     good.write_text("[domain]\nx_max = 60.0\ny_max = 40.0\n[time]\nduration_s = 1.0\n")

@@ -166,11 +166,22 @@ def _print_resistance(con, path: Path) -> None:
 
 def _check(path: str) -> int:
     scenario = load_scenario(path)
+    from .material import ice_properties
     from .simulation import Simulation
 
     sim = Simulation(scenario, threads=1, base_dir=Path(path).parent)
-    print(f"{path}: valid; {sim.n} floes at concentration {sim.concentration:.3f}, dt = {sim.dt:.4g} s, "
-          f"{int(round(scenario.time.duration_s / sim.dt))} steps")
+    ice, ts = scenario.ice, sim.timestep
+    what = (f"{sim.n} floes at concentration {sim.concentration:.3f}" if ice.field == "floes" else
+            f"{sim.n} elements {ice.level.element_diameter_m:g} m wide covering {sim.concentration:.3f} of "
+            f"ice.region" if ice.field == "level" else f"{sim.n} elements in floes at concentration "
+            f"{sim.concentration:.3f}")
+    print(f"{path}: valid; {what}, dt = {sim.dt:.4g} s (t_c/{ts.contact_duration / sim.dt:.3g} of "
+          f"{ts.limited_by}, t_c = {ts.contact_duration:.3g} s), {int(round(scenario.time.duration_s / sim.dt))} steps")
+    if sim.bonds is not None:
+        p = ice_properties(scenario)
+        given = "" if p.brine_volume_ppt is None else f", brine volume {p.brine_volume_ppt:.3g} ppt"
+        print(f"  ice: sigma_f {p.flexural_strength_Pa / 1e6:.3g} MPa, sigma_c {p.compressive_strength_Pa / 1e6:.3g} "
+              f"MPa, E {p.youngs_modulus_Pa / 1e9:.3g} GPa, nu {p.poisson_ratio:g}{given}; {sim.bonds.n} bonds")
     for b in sim.structures.bodies:
         lo, hi = b.placed().bounds
         print(f"  structure {b.name}: {len(b.mesh.triangles)} panels, {b.motion.kind} motion, extent "

@@ -52,6 +52,7 @@ class TimeStep:
     dt: float
     contact_duration: float
     limit: float  # largest accepted dt
+    limited_by: str = "floe-floe contacts"  # what the contact duration is the duration of
 
 
 def contact_duration(k, mstar, zeta):
@@ -295,26 +296,27 @@ class Simulation:
         sc = self.scenario
         mmin = float(self.m.min())
         kmax = float(self.kf.max())
-        tc_pair = contact_duration(kmax, 0.5 * mmin, self.zeta)
-        tc = tc_pair
+        tc, by = contact_duration(kmax, 0.5 * mmin, self.zeta), "floe-floe contacts"
         if sc.domain.walls or self.has_structures:
-            tc = min(tc, contact_duration(sc.contact.structure_stiffness_factor * kmax, mmin, self.zeta_wall))
+            tc, by = min((tc, by), (contact_duration(sc.contact.structure_stiffness_factor * kmax, mmin,
+                                                     self.zeta_wall), "contacts with structures and walls"))
         if self.bonds is not None and self.bonds.n:
             # a bond mode of angular frequency w "lasts" pi/w, like a contact
-            tc = min(tc, math.pi / self.bonds.stiffest_mode(self.m, self.ia, self.id))
+            tc, by = min((tc, by), (math.pi / self.bonds.stiffest_mode(self.m, self.ia, self.id),
+                                    "the bonds' stiffest mode (ice.material.youngs_modulus_Pa)"))
         limit = tc / self.MIN_STEPS_PER_CONTACT
         suggested = tc / sc.time.steps_per_contact
         dt = sc.time.dt_s
         if dt == "auto":
             # a whole number of steps per series sample, so outputs fall on steps
             every = sc.output.series_interval_s
-            return TimeStep(every / math.ceil(every / suggested), tc, limit)
+            return TimeStep(every / math.ceil(every / suggested), tc, limit, by)
         if dt > limit:
             raise ScenarioError(
                 f"time.dt_s = {dt:g} s is unstable: the stiffest, lightest contact lasts t_c = {tc:.4g} s "
                 f"and needs at least {self.MIN_STEPS_PER_CONTACT:g} steps; allowed: dt_s <= {limit:.4g} s; "
                 f"suggested: {suggested:.4g} s (t_c/{sc.time.steps_per_contact:g}) or dt_s = \"auto\"")
-        return TimeStep(float(dt), tc, limit)
+        return TimeStep(float(dt), tc, limit, by)
 
     # -- the step -----------------------------------------------------------------
     def _rebuild(self) -> None:
