@@ -251,7 +251,8 @@ def test_sweep_survives_a_worker_killed_in_the_middle(tmp_path, cluster):
     assert killed, "no worker was killed: the test did not test anything"
     assert ds["resistance_mean"].dims == ("speed_m_s", "seed") and ds["resistance_mean"].shape == (2, 2)
     # a case whose worker died after writing its results is found complete ("skipped") when it is rerun
-    assert np.isin(ds["status"].values, ["complete", "skipped"]).all()
+    records = [json.loads(f.read_text()) for f in out.glob("*/case.json")]
+    assert np.isin(ds["status"].values, ["complete", "skipped"]).all(), [r for r in records if r.get("traceback")]
     assert np.isfinite(ds["resistance_mean"].values).all()
     assert len(list(out.glob("*/results.nc"))) == 4
     # seeds: the error bars of the plot are the spread of the seeds' means
@@ -272,6 +273,8 @@ def test_a_failed_case_is_reported_the_others_complete_and_a_rerun_retries_it(tm
     assert math.isnan(ds["resistance_mean"].sel({"structures.0.shape.path": "late.txt"}).item())
     assert np.isfinite(ds["resistance_mean"].sel({"structures.0.shape.path": "hull.txt"}).item())
     assert "failed" in capsys.readouterr().err
+    failed = [r for r in (json.loads(f.read_text()) for f in out.glob("*/case.json")) if r["status"] == "failed"]
+    assert len(failed) == 1 and "Traceback" in failed[0]["traceback"]  # for a diagnosis, beside the error
     with xr.open_dataset(out / "sweep.nc", engine="h5netcdf") as saved:
         assert saved["status"].sel({"structures.0.shape.path": "late.txt"}).item() == "failed"
     # the missing mesh turns up: the rerun runs the failed case only

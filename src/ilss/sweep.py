@@ -35,6 +35,7 @@ import re
 import shutil
 import threading
 import time as wallclock
+import traceback
 import tomllib
 import uuid
 from contextlib import contextmanager
@@ -374,14 +375,15 @@ def _start_attempt(folder: Path):
     return work, held
 
 
-def _finish_attempt(folder: Path, work: Path, held, case: dict, result: dict) -> dict:
+def _finish_attempt(folder: Path, work: Path, held, case: dict, result: dict, where: str | None = None) -> dict:
     """Move the attempt's files (its record case.json among them) into the case's folder, results.nc last, in place
     of what an earlier attempt left there, so that a complete results.nc appears whole or not at all; then remove
     the attempt's folder. A failed attempt moves nothing where the folder already holds a complete result (another
     attempt at the same case finished first: the case is "skipped"). Returns the result, "failed" if the files
-    could not be moved."""
+    could not be moved. where: the end of a failed run's traceback, kept in case.json only."""
     try:
-        record = json.dumps({**result, "values": case["values"]}, indent=1) + "\n"
+        record = json.dumps({**result, "values": case["values"], **({"traceback": where} if where else {})},
+                            indent=1) + "\n"
         with _case_lock(folder):
             if result["status"] != "complete" and _finished(folder / "results.nc", case):
                 result = {**result, "status": "skipped", "error": None}
@@ -425,7 +427,7 @@ def run_case(case: dict, outdir) -> dict:
     except OSError as err:
         return {"name": case["name"], "status": "failed", "error": f"{folder}: {err}",
                 "seconds": wallclock.perf_counter() - t0}
-    status, error = "failed", "interrupted"
+    status, error, where = "failed", "interrupted", None
     try:
         sc = scenario_from_dict(case["scenario"], f"case {case['name']}")
         with Simulation(sc, threads=1, base_dir=case.get("base_dir")) as sim:
@@ -433,10 +435,11 @@ def run_case(case: dict, outdir) -> dict:
             sim.run()
         status, error = "complete", None
     except Exception as err:
-        status, error = "failed", f"{type(err).__name__}: {err}"
+        status, error, where = "failed", f"{type(err).__name__}: {err}", traceback.format_exc(limit=-4)
     finally:  # also on KeyboardInterrupt: what was written is kept
         result = _finish_attempt(folder, work, held, case, {
-            "name": case["name"], "status": status, "error": error, "seconds": wallclock.perf_counter() - t0})
+            "name": case["name"], "status": status, "error": error, "seconds": wallclock.perf_counter() - t0},
+            where)
     return result
 
 
