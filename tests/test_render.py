@@ -5,6 +5,7 @@ centre or a structure face (floe_display_position / world_to_display), and a cor
 """
 
 import colorsys
+from dataclasses import replace
 import os
 import subprocess
 import sys
@@ -156,8 +157,62 @@ def test_results_file_gives_each_frames_panel_pressure_and_its_running_peak(resu
         assert a.pressure(k) == pytest.approx(pressure[s], rel=1e-12)
         assert a.pressure(k, peak=True) == pytest.approx(pressure[:s + 1].max(axis=0), rel=1e-12)
     largest = pressure.max(axis=0)
-    assert a.pressure_range() == pytest.approx((0.0, np.percentile(largest[largest > 0], 99)), rel=1e-12)
+    assert a.pressure_range(peak=True) == pytest.approx((0.0, np.percentile(largest[largest > 0], 99)), rel=1e-12)
+    assert a.pressure_range() == pytest.approx((0.0, np.percentile(pressure[pressure > 0], 99)), rel=1e-12)
+    a.pressure(3, peak=True)  # back from the run's end (where the peak's range left it) to an earlier frame
+    assert a.pressure(1, peak=True) == pytest.approx(pressure[:int(np.argmin(np.abs(t - a.times[1]))) + 1].max(axis=0))
     a.close()
+
+
+def test_two_structures_get_their_own_panels_pressures(tmp_path):
+    """A fixed pile (24 facets) and a moving one (12): each mesh's panels, in its triangles' order, carry the file's
+    force over area of that structure's panels, in every frame."""
+    sc = pile_scenario(0.6)
+    data = sc.model_dump(exclude_none=True)
+    data["structures"] = [{"name": "moving", "shape": {"kind": "pile", "segments": 12}, "position_m": [0.0, -2.0, 0.0],
+                           "motion": {"kind": "constant", "speed_m_s": PILE_SPEED}},
+                          {"name": "fixed", "shape": {"kind": "pile", "segments": 24}, "position_m": [0.0, 2.0, 0.0]}]
+    from ilss.scenario import scenario_from_dict
+
+    path = run_to_file(scenario_from_dict(data), tmp_path / "results.nc")
+    a = Animation.open(path)
+    with h5py.File(path, "r", locking=False) as f:
+        t, force, area = f["time"][:], f["panel_normal_force"][:], f["panel_area"][:]
+        owner = f["panel_structure"][:]
+    split = np.cumsum([len(m.triangles) for m in a.structures])[:-1]
+    loaded = np.zeros(2, dtype=bool)
+    for k in range(a.n_frames):
+        s = int(np.searchsorted(t, a.times[k] - 1e-9))
+        for b, mine in enumerate(np.split(a.pressure(k), split)):
+            assert mine == pytest.approx(force[s][owner == b] / area[owner == b], rel=1e-12, abs=0)
+            loaded[b] |= mine.max() > 0
+    assert loaded.all() and [len(m.triangles) for m in a.structures] != [len(m.triangles) for m in a.structures][::-1]
+    a.close()
+
+
+def test_a_frame_between_samples_shows_the_interval_that_holds_it_and_going_back_reads_less_than_a_chunk(
+        monkeypatch):
+    """Samples every 1 s, frames every 0.5 s: the frame at 0.5 s shows the mean over (0, 1], at 1.5 s over (1, 2].
+    Going back from the last frame re-reads under PRESSURE_CHUNK samples; a NaN in a sample does not spoil the peak."""
+    monkeypatch.setattr(viewer_data, "PRESSURE_CHUNK", 2)
+    box = field().structures[0]
+    n = len(box.triangles)
+    samples = np.arange(11) * 1.0
+    pressure = np.outer(np.arange(11) % 4, np.ones(n)) * 1e3
+    pressure[6, 0] = np.nan
+    base = field(frames=21)
+    anim = Animation.from_arrays(np.arange(21) * 0.5, *(np.stack([getattr(base.frame(k), q) for k in range(21)])
+                                                         for q in ("position", "quaternion", "velocity")),
+                                 base.radius, base.thickness, structures=[box], pressure=pressure,
+                                 pressure_times=samples)
+    assert [anim.pressure(k)[1] / 1e3 for k in (1, 2, 3)] == [1.0, 1.0, 2.0]
+    rows = []
+    read = anim.source.pressure_rows
+    monkeypatch.setattr(anim.source, "pressure_rows", lambda a, b: rows.append(b - a) or read(a, b))
+    assert anim.pressure(20, peak=True)[0] == 3e3  # the NaN of sample 6 left out
+    rows.clear()
+    assert anim.pressure(11, peak=True)[1] == 3e3  # sample 6: from the peak kept over samples 0..5
+    assert sum(rows) < 2
 
 
 def test_3da_file_gives_the_same_floes(results, threeda):
@@ -251,6 +306,54 @@ def test_following_the_structures_frames_them_and_keeps_them_in_place(scene):
     assert shown[1][1][0] < shown[0][1][0] - 10  # and the floes, at rest, go by (2 frames: 8 m)
     scene.apply(ViewSettings(follow_structures=False))
     assert scene.bounds() == scene.animation.domain and scene.followed is None
+
+
+def test_following_a_moving_structure_beside_a_fixed_one_keeps_the_moving_one_in_place():
+    base = field()
+    moving = base.structures[0]
+    fixed = StructureMesh("fixed", moving.vertices + [0.0, -8.0, 0.0], moving.triangles)
+    offset = np.zeros((3, 2, 3))
+    offset[:, 0, 0] = 4.0 * np.arange(3)
+    anim = Animation.from_arrays(base.times, *(np.stack([getattr(base.frame(k), q) for k in range(3)])
+                                               for q in ("position", "quaternion", "velocity")),
+                                 base.radius, base.thickness, structures=[moving, fixed], structure_offset=offset,
+                                 domain=base.domain)
+    assert anim.moving_structures() == [0]
+    plotter = offscreen_plotter(SIZE)
+    sc = Scene(plotter, anim, ViewSettings(follow_structures=True))
+    sc.set_view("top")
+    centre = moving.vertices.mean(axis=0)
+    seen = []
+    for k in (0, 2):
+        sc.show_frame(k)
+        seen.append(sc.world_to_display([centre + offset[k, 0]])[0])
+    assert seen[1] == pytest.approx(seen[0], abs=0.5)
+    plotter.close()
+
+
+def test_a_log_scale_hidden_floes_and_an_invisible_hull():
+    """On a log scale 10 kPa in a 1-100 kPa range is the middle of the map; hidden floes are not picked; an
+    invisible hull shows no pressure bar."""
+    box = field().structures[0]
+    top = top_panels(box)
+    pressure = np.zeros((3, len(top)))
+    pressure[:, top] = 10e3
+    plotter = offscreen_plotter(SIZE)
+    settings = ViewSettings(background=(0.0, 0.0, 0.0), structure_colour_by="pressure", pressure_scale="log",
+                            pressure_range_kPa=(1.0, 100.0))
+    sc = Scene(plotter, field(pressure=pressure), settings)
+    sc.set_view("top")
+    px = at(sc.image(), sc.world_to_display([[20.4, 6.3, 1.5]])[0])
+    assert map_position(px, scene_module.PRESSURE_MAP) == pytest.approx(0.5, abs=0.04), px
+    assert sc.pick_floe(*sc.floe_display_position(4)) == 4
+    sc.apply(replace(settings, show_floes=False))
+    assert sc.pick_floe(*sc.floe_display_position(4)) is None
+    assert sc._pressure_bar.GetVisibility()
+    sc.apply(replace(settings, structure_opacity=0.0))
+    assert not sc._pressure_bar.GetVisibility()
+    with pytest.raises(ValueError, match="a log scale needs lo > 0"):
+        ViewSettings(pressure_scale="log", pressure_range_kPa=(0.0, 100.0)).check()
+    plotter.close()
 
 
 def test_an_export_with_a_following_scenes_camera_shows_what_that_scene_shows(scene, tmp_path):

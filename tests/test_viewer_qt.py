@@ -293,6 +293,11 @@ def test_hull_colour_offers_the_pressure_only_with_panel_pressures(qtbot, field,
     assert np.ptp(grey) <= 20 and grey.min() > 100, grey  # an unloaded panel: light grey
     panel.show_floes.setChecked(False)
     assert not win.scene.settings.show_floes
+    panel.pressure_log.setChecked(True)
+    panel.pressure_max.setValue(400.0)
+    panel.pressure_fixed.setChecked(True)
+    assert win.scene.settings.pressure_scale == "log" and win.scene.pressure_range() == (1.0, 400.0)
+    assert panel.follow.isEnabled()
     win.set_animation(field)  # data without pressures: back to one colour
     assert panel.hull_colour_by.currentData() == "constant" and not panel.hull_colour_by.isEnabled()
 

@@ -126,10 +126,12 @@ def median_interval(times, default: float) -> float:
     return float(np.median(np.diff(times))) if len(times) > 1 else float(default)
 
 
-def nearest_sample(sample_times, t: float) -> int:
-    """Index of the sample time nearest t [s] (the first of two equally near); the panel forces there are the means
-    over the interval that ends at that sample."""
-    return int(np.argmin(np.abs(np.asarray(sample_times, dtype=float) - float(t))))
+def sample_holding(sample_times, t: float) -> int:
+    """Index s of the sample whose interval (t_{s-1}, t_s] holds time t [s] (its values, the panel forces among them,
+    are the means over that interval): the first sample at or after t, to round-off; the last one for a t after it."""
+    times = np.asarray(sample_times, dtype=float)
+    slack = 1e-9 * max(1.0, abs(float(t)))
+    return int(min(np.searchsorted(times, float(t) - slack, side="left"), len(times) - 1))
 
 
 def open_h5(path):

@@ -44,7 +44,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from ..results import nearest_sample, written_count
+from ..results import sample_holding, written_count
 
 #: polar segments of the rounded rim, from the top cap edge (+90 deg) to the bottom one (-90 deg); even,
 #: so the widest ring (phi = 0, radius R + r) is a ring
@@ -235,7 +235,7 @@ def _write_structures(path: Path, ds, k: int, t: float, origin0, static) -> None
     ntri = len(tri)
     ns = written_count(ds["time"].values) if ds.sizes.get("sample", 0) else 0
     if ns:
-        force = ds["panel_normal_force"][nearest_sample(ds["time"].values[:ns], t)].values
+        force = ds["panel_normal_force"][sample_holding(ds["time"].values[:ns], t)].values
     else:
         force = np.full(ntri, np.nan)
     pressure = np.divide(force, area, out=np.zeros(ntri), where=area > 0)
@@ -252,8 +252,8 @@ def export_vtk(results_path, out_dir, sides: int = 16, frames=None) -> Path:
 
     sides = facets around each floe (at least 3); frames = frame indices (negative count from the end;
     default every complete frame). Each file's cell and point data are in SI units (m, m s-1, m2, N, Pa);
-    ``panel_normal_force`` [N] is that of the sample nearest the frame time (the mean over the interval
-    before it), ``panel_pressure`` [Pa] = panel_normal_force / panel_area.
+    ``panel_normal_force`` [N] is that of the sample whose interval holds the frame time (its mean over that
+    interval; ilss.results.sample_holding), ``panel_pressure`` [Pa] = panel_normal_force / panel_area.
     """
     sides = int(sides)
     if sides < 3:

@@ -19,7 +19,7 @@ from typing import Protocol
 
 import numpy as np
 
-from ..results import nearest_sample
+from ..results import sample_holding
 from . import boundaries
 
 #: the first bytes of every HDF5 (NetCDF-4) file
@@ -28,10 +28,11 @@ _HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 BASE_QUANTITIES = ("speed", "diameter", "thickness")
 #: at most this many frames (evenly spaced) are read to find the range of a per-frame quantity
 RANGE_SAMPLE_FRAMES = 64
-#: rows (samples) of the panel pressures read at a time for the running peak and the range
+#: rows (samples) of the panel pressures read at a time for the running peak and the range; the running peak is
+#: kept at every multiple of it, so that going back reads less than one chunk
 PRESSURE_CHUNK = 256
-#: the pressure range tops out at this percentile of the loaded panels' largest pressures over the run, so that one
-#: impact on a small panel does not wash out the colours of the rest
+#: the pressure ranges top out at this percentile of the loaded panels' pressures (over RANGE_SAMPLE_FRAMES evenly
+#: spaced samples) or of their peaks over the run, so that one impact on a small panel does not wash out the rest
 PRESSURE_RANGE_PERCENTILE = 99.0
 
 
@@ -147,6 +148,7 @@ class Animation:
     time_unit: str = "s"
     _ranges: dict[str, tuple[float, float]] = field(default_factory=dict, repr=False)
     _peak: tuple[int, np.ndarray] | None = field(default=None, repr=False)
+    _peak_marks: dict[int, np.ndarray] = field(default_factory=dict, repr=False)
 
     # -- building ------------------------------------------------------------------------------------
     @classmethod
@@ -229,11 +231,11 @@ class Animation:
             return False
         grown = new.n_frames > self.n_frames or _samples(new) > _samples(self)
         if grown:
-            old, peak = self.source, self._peak
+            old, peak, marks = self.source, self._peak, self._peak_marks
             for name in self.__dataclass_fields__:
                 setattr(self, name, getattr(new, name))
             self._ranges = {}
-            self._peak = peak  # the samples it was taken over are written and do not change
+            self._peak, self._peak_marks = peak, marks  # the samples they were taken over do not change
             old.close()
         else:
             new.close()
@@ -272,6 +274,13 @@ class Animation:
             return frame.cluster.astype(float)
         raise ValueError(f"unknown quantity {quantity!r}; expected one of {', '.join(self.quantities())}")
 
+    def moving_structures(self) -> list[int]:
+        """The structures whose offset at the last frame differs from the first's (those that move)."""
+        if self.n_frames < 2 or not self.structures:
+            return []
+        travel = np.abs(self.frame(-1).structure_offset - self.frame(0).structure_offset).max(axis=1)
+        return [int(b) for b in np.flatnonzero(travel > 1e-9)]
+
     @property
     def has_pressure(self) -> bool:
         """Whether the data has ice pressures on structure panels."""
@@ -279,32 +288,47 @@ class Animation:
 
     def pressure(self, k: int, peak: bool = False) -> np.ndarray:
         """Ice pressure (P,) [Pa] on every panel at frame k (the order of FrameSource.pressure_rows): the mean over
-        the load interval of the sample nearest the frame (ilss.results.nearest_sample, as the VTK export), or
-        with peak the largest of those means up to that sample."""
+        the load interval that holds the frame's time (ilss.results.sample_holding, as the VTK export), or with
+        peak the largest of those means up to it."""
         if not self.has_pressure:
             raise ValueError("this data has no panel pressures")
-        s = nearest_sample(self.pressure_times, self.times[range(self.n_frames)[k]])
+        s = sample_holding(self.pressure_times, self.times[range(self.n_frames)[k]])
         return self._peak_to(s) if peak else self.source.pressure_rows(s, s + 1)[0]
 
     def _peak_to(self, s: int) -> np.ndarray:
-        """The largest pressure (P,) [Pa] of each panel over samples 0..s, carried on from the last call when it
-        asked for an earlier sample (playing forward reads each sample once)."""
-        done, peak = self._peak if self._peak is not None and self._peak[0] <= s else (-1, None)
-        for a in range(done + 1, s + 1, PRESSURE_CHUNK):
-            most = self.source.pressure_rows(a, min(a + PRESSURE_CHUNK, s + 1)).max(axis=0)
+        """The largest pressure (P,) [Pa] of each panel over samples 0..s (NaN ignored): carried on from the last
+        call or from the running peak kept at each multiple of PRESSURE_CHUNK, whichever is later and not past s,
+        so that playing forward reads each sample once and going back less than a chunk."""
+        done, peak = max(((m, p) for m, p in self._peak_marks.items() if m <= s), default=(-1, None),
+                         key=lambda mark: mark[0])
+        if self._peak is not None and done <= self._peak[0] <= s:
+            done, peak = self._peak
+        a = done + 1
+        while a <= s:
+            b = min((a // PRESSURE_CHUNK + 1) * PRESSURE_CHUNK, s + 1)
+            most = np.fmax.reduce(self.source.pressure_rows(a, b), axis=0)
             peak = most if peak is None else np.fmax(peak, most)
+            if b % PRESSURE_CHUNK == 0:
+                self._peak_marks[b - 1] = peak
+            a = b
         self._peak = (s, peak)
         return peak
 
-    def pressure_range(self) -> tuple[float, float]:
-        """(0, the PRESSURE_RANGE_PERCENTILE-th percentile of the loaded panels' largest pressures over the run)
-        [Pa]; (0, 1) when no panel is loaded."""
-        if "pressure" not in self._ranges:
-            largest = self._peak_to(len(self.pressure_times) - 1)
-            loaded = largest[np.isfinite(largest) & (largest > 0)]
+    def pressure_range(self, peak: bool = False) -> tuple[float, float]:
+        """(0, the PRESSURE_RANGE_PERCENTILE-th percentile of the loaded panels' pressures) [Pa]: of their values in
+        RANGE_SAMPLE_FRAMES evenly spaced samples, or with peak of their peaks over the run; (0, 1) with no load."""
+        key = "peak pressure" if peak else "pressure"
+        if key not in self._ranges:
+            n = len(self.pressure_times)
+            if peak:
+                values = self._peak_to(n - 1)
+            else:
+                ks = np.unique(np.linspace(0, n - 1, min(n, RANGE_SAMPLE_FRAMES)).round().astype(int))
+                values = np.concatenate([self.source.pressure_rows(int(k), int(k) + 1)[0] for k in ks])
+            loaded = values[np.isfinite(values) & (values > 0)]
             top = float(np.percentile(loaded, PRESSURE_RANGE_PERCENTILE)) if len(loaded) else 1.0
-            self._ranges["pressure"] = (0.0, top)
-        return self._ranges["pressure"]
+            self._ranges[key] = (0.0, top)
+        return self._ranges[key]
 
     def quantity_range(self, quantity: str) -> tuple[float, float]:
         """(min, max) of a quantity over the data: all floes for sizes, and for per-frame quantities over all

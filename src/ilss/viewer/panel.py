@@ -151,6 +151,21 @@ class ToolPanel(QWidget):
                                        "over the load interval at the frame) or by its largest value so far; "
                                        "panels without ice are light grey")
         self.hull_colour_by.currentIndexChanged.connect(self.settings_changed)
+        self.pressure_log = QCheckBox("log scale")
+        self.pressure_log.setChecked(s.pressure_scale == "log")
+        self.pressure_fixed = QCheckBox("fixed [kPa]")
+        self.pressure_fixed.setToolTip("off: 0 (log: two decades below) to the 99th percentile of the loaded panels'"
+                                       " pressures, or of their peaks")
+        self.pressure_min, self.pressure_max = QDoubleSpinBox(), QDoubleSpinBox()
+        for spin, value in ((self.pressure_min, 1.0), (self.pressure_max, 1000.0)):
+            spin.setRange(0.0, 1e7)
+            spin.setDecimals(1)
+            spin.setValue(value)
+            spin.setMaximumWidth(90)
+            spin.setEnabled(False)
+            spin.valueChanged.connect(self._pressure_edited)
+        self.pressure_fixed.toggled.connect(self._pressure_fixed_toggled)
+        self.pressure_log.toggled.connect(self.settings_changed)
         self.show_floes = QCheckBox("floes")
         self.show_floes.setChecked(s.show_floes)
         self.show_floes.setToolTip("off: the hull's pressures unhidden by the ice")
@@ -177,14 +192,20 @@ class ToolPanel(QWidget):
         grid.addWidget(self.structure_colour, 0, 1)
         grid.addWidget(QLabel("Hull colour"), 1, 0)
         grid.addWidget(self.hull_colour_by, 1, 1)
-        grid.addWidget(self.show_boundaries, 2, 0)
-        grid.addWidget(self.boundary_colour, 2, 1)
-        grid.addWidget(self.show_floes, 3, 0)
-        grid.addWidget(QLabel("Transparency"), 4, 0)
-        grid.addWidget(self._transparency_label, 4, 1)
-        grid.addWidget(self.transparency, 5, 0, 1, 2)
-        grid.addWidget(QLabel("Floe detail"), 6, 0)
-        grid.addWidget(self.detail, 6, 1)
+        grid.addWidget(self.pressure_log, 2, 0)
+        grid.addWidget(self.pressure_fixed, 2, 1)
+        pressure_range = QHBoxLayout()
+        pressure_range.addWidget(self.pressure_min)
+        pressure_range.addWidget(self.pressure_max)
+        grid.addLayout(pressure_range, 3, 0, 1, 2)
+        grid.addWidget(self.show_boundaries, 4, 0)
+        grid.addWidget(self.boundary_colour, 4, 1)
+        grid.addWidget(self.show_floes, 5, 0)
+        grid.addWidget(QLabel("Transparency"), 6, 0)
+        grid.addWidget(self._transparency_label, 6, 1)
+        grid.addWidget(self.transparency, 7, 0, 1, 2)
+        grid.addWidget(QLabel("Floe detail"), 8, 0)
+        grid.addWidget(self.detail, 8, 1)
         self._transparency_moved(self.transparency.value(), emit=False)
         return box
 
@@ -279,8 +300,26 @@ class ToolPanel(QWidget):
         self.hull_colour_by.blockSignals(True)
         if not available:
             self.hull_colour_by.setCurrentIndex(self.hull_colour_by.findData("constant"))
-        self.hull_colour_by.setEnabled(available)
+        for w in (self.hull_colour_by, self.pressure_log, self.pressure_fixed):
+            w.setEnabled(available)
         self.hull_colour_by.blockSignals(False)
+
+    def set_follow_available(self, available: bool) -> None:
+        """Offer to follow the structures only when the data has some."""
+        self.follow.blockSignals(True)
+        if not available:
+            self.follow.setChecked(False)
+        self.follow.setEnabled(available)
+        self.follow.blockSignals(False)
+
+    def _pressure_edited(self) -> None:
+        if self.pressure_fixed.isChecked():
+            self.settings_changed.emit()
+
+    def _pressure_fixed_toggled(self, fixed: bool) -> None:
+        self.pressure_min.setEnabled(fixed)
+        self.pressure_max.setEnabled(fixed)
+        self.settings_changed.emit()
 
     def set_colour_by(self, key: str) -> None:
         """Colour floes by this quantity ('speed', 'diameter', ..., 'constant')."""
@@ -327,4 +366,7 @@ class ToolPanel(QWidget):
             structure_colour=self.structure_colour.rgb, boundary_colour=self.boundary_colour.rgb,
             structure_colour_by=self.hull_colour_by.currentData(), show_floes=self.show_floes.isChecked(),
             follow_structures=self.follow.isChecked(),
+            pressure_scale="log" if self.pressure_log.isChecked() else "linear",
+            pressure_range_kPa=(self.pressure_min.value(), max(self.pressure_min.value(), self.pressure_max.value()))
+            if self.pressure_fixed.isChecked() else None,
             structure_opacity=1.0 - self.transparency.value() / 100.0, detail=self.detail.currentText())

@@ -2,7 +2,7 @@
 
     ilss render FILE --time 10,30,60 -o frames/ [--size 1280x720] [--format png|bmp] [--colour-by speed]
                 [--range 0,2] [--colour-map viridis] [--background #ffffff]
-                [--hull-colour-by pressure|peak_pressure] [--pressure-range 0,500] [--no-floes]
+                [--hull-colour-by pressure|peak_pressure] [--pressure-range 0,500] [--pressure-log] [--no-floes]
                 [--view reset|top|side|bow] [--follow]
     ilss render FILE --video out.mp4 [--fps 10] [--first K] [--last K] [--size 1280x720] [--codec mjpeg]
 
@@ -94,7 +94,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    "(default: constant)")
     p.add_argument("--pressure-range", type=_pressure_range, default=None, metavar="LO,HI",
                    help="the pressure colour map's range [kPa] (default: 0 to the 99th percentile of the loaded "
-                   "panels' peaks over the run)")
+                   "panels' pressures, or of their peaks with peak_pressure)")
+    p.add_argument("--pressure-log", action="store_true",
+                   help="the pressure on a log scale (default range: two decades below its top)")
     p.add_argument("--no-floes", dest="show_floes", action="store_false",
                    help="leave the floes out (to see the structures' pressures)")
     p.add_argument("--view", choices=VIEW_CHOICES, default="reset", help="camera preset (default: reset)")
@@ -140,6 +142,7 @@ def _render(args) -> int:
         chosen = {"background": args.background} if args.background is not None else {}
         settings = ViewSettings(colour_by=args.colour_by, colour_range=args.colour_range, colour_map=args.colour_map,
                                 structure_colour_by=args.hull_colour_by, pressure_range_kPa=args.pressure_range,
+                                pressure_scale="log" if args.pressure_log else "linear",
                                 show_floes=args.show_floes, follow_structures=args.follow,
                                 **chosen).check()
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("frames"),

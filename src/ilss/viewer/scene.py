@@ -36,6 +36,9 @@ CLUSTER_COLOURS = 20
 CLUSTER_MAP = "tab20"
 #: how structures can be coloured: one colour, the ice pressure on each panel, or its largest value so far
 STRUCTURE_COLOUR_BY = ("constant", "pressure", "peak_pressure")
+PRESSURE_SCALES = ("linear", "log")
+#: a log scale's default range spans this many decades below its top
+PRESSURE_LOG_DECADES = 2.0
 #: colour map and colour bar titles of the panel pressure, and the colour of panels without ice then (light grey,
 #: apart from every colour of the map)
 PRESSURE_MAP = "rainbow"
@@ -71,12 +74,14 @@ class ViewSettings:
     detail: 'auto' (full below glyphs.LIGHT_FROM floes, light below glyphs.POINTS_FROM, else points), 'full'
     (rounded dilated disks), 'light' (flat 8-sided disks) or 'points'.
     structure_colour_by: 'constant' (structure_colour), 'pressure' (the ice pressure on each panel: its normal
-    ice force over its area, the mean over the load interval of the sample nearest the frame) or 'peak_pressure'
+    ice force over its area, the mean over the load interval that holds the frame's time) or 'peak_pressure'
     (the largest of those means up to the frame), in PRESSURE_MAP; panels without ice are UNLOADED_COLOUR.
-    pressure_range_kPa: (lo, hi) [kPa], None for 0 .. the run's PRESSURE_RANGE_PERCENTILE-th percentile of the
-    panels' peaks (ilss.viewer.data).
+    pressure_range_kPa: (lo, hi) [kPa], None for 0 (hi/PRESSURE_LOG_DECADES decades below on a log scale) .. the
+    PRESSURE_RANGE_PERCENTILE-th percentile of the loaded panels' pressures, or of their peaks for 'peak_pressure'
+    (Animation.pressure_range). pressure_scale: 'linear' or 'log' (pressures span decades).
     structure_opacity: 0 (invisible) .. 1 (opaque). show_floes: off to see the structures' pressures unhidden.
-    follow_structures: the views frame the structures (not the domain) and the camera moves with them.
+    follow_structures: the views frame the structures that move (all of them where none does), not the domain,
+    and the camera moves with them.
     show_time: the frame's time (or step) in the top-left corner.
     """
 
@@ -93,6 +98,7 @@ class ViewSettings:
     structure_colour: Colour = (0.72, 0.22, 0.16)
     structure_colour_by: str = "constant"
     pressure_range_kPa: tuple[float, float] | None = None
+    pressure_scale: str = "linear"
     boundary_colour: Colour = (0.62, 0.68, 0.75)
     structure_opacity: float = 1.0
     follow_structures: bool = False
@@ -107,6 +113,10 @@ class ViewSettings:
                              f"{', '.join(STRUCTURE_COLOUR_BY)}")
         if self.pressure_range_kPa is not None and not self.pressure_range_kPa[0] <= self.pressure_range_kPa[1]:
             raise ValueError(f"pressure_range_kPa = {self.pressure_range_kPa!r}; expected (lo, hi) with lo <= hi")
+        if self.pressure_scale not in PRESSURE_SCALES:
+            raise ValueError(f"pressure_scale = {self.pressure_scale!r}; expected one of {', '.join(PRESSURE_SCALES)}")
+        if self.pressure_scale == "log" and self.pressure_range_kPa is not None and self.pressure_range_kPa[0] <= 0:
+            raise ValueError(f"pressure_range_kPa = {self.pressure_range_kPa!r}: a log scale needs lo > 0")
         if self.detail not in glyphs.DETAILS:
             raise ValueError(f"detail = {self.detail!r}; expected one of {', '.join(glyphs.DETAILS)}")
         if not 0.0 <= self.structure_opacity <= 1.0:
@@ -125,8 +135,8 @@ class Scene:
         self.settings = replace(settings or ViewSettings()).check()
         self.current_frame: int | None = None
         self._frame: Frame | None = None
-        self._preset = "reset"
         self._followed: np.ndarray | None = None  # the structures' mean offset [m] the camera was placed at
+        self._moving: tuple[int, list[int]] | None = None  # (frames, the structures followed) (_followed_ids)
         self._cloud = pv.PolyData()
         self._lut = pv.LookupTable()
         self._lut_key: tuple | None = None
@@ -275,13 +285,21 @@ class Scene:
         if not (self.settings.follow_structures and self.animation.structures and self._frame is not None):
             self._followed = None
             return
-        now = np.asarray(self._frame.structure_offset, dtype=float).mean(axis=0)
+        now = np.asarray(self._frame.structure_offset, dtype=float)[self._followed_ids()].mean(axis=0)
         if self._followed is not None:
             cam = self.plotter.camera
             step = now - self._followed
             cam.position = tuple(np.asarray(cam.position) + step)
             cam.focal_point = tuple(np.asarray(cam.focal_point) + step)
         self._followed = now
+
+    def _followed_ids(self) -> list[int]:
+        """The structures a following view frames and moves with: those that move, else all (found again when the
+        number of frames changes)."""
+        a = self.animation
+        if self._moving is None or self._moving[0] != a.n_frames:
+            self._moving = (a.n_frames, a.moving_structures() or list(range(len(a.structures))))
+        return self._moving[1]
 
     def _colour_structures(self) -> None:
         """Put the current frame's panel pressures [kPa] (NaN where no ice presses) on the structures' meshes."""
@@ -294,13 +312,19 @@ class Scene:
         for mesh in self._meshes:
             mesh.cell_data["pressure_kPa"] = p[start:start + mesh.n_cells]
             start += mesh.n_cells
-        self._pressure_lut.scalar_range = self.pressure_range()
+        lo, hi = self.pressure_range()
+        self._pressure_lut.log_scale = self.settings.pressure_scale == "log"
+        self._pressure_lut.scalar_range = (lo, hi)
+        self._pressure_bar.SetLabelFormat("%.0f" if hi >= 100 else "%.1f" if hi >= 1 else "%.3g")
 
     def pressure_range(self) -> tuple[float, float]:
-        """The range [kPa] the structures' colour map spans: the settings' or 0 .. the data's (see ViewSettings)."""
+        """The range [kPa] the structures' colour map spans: the settings' or the data's (see ViewSettings)."""
         s = self.settings
-        lo, hi = (s.pressure_range_kPa if s.pressure_range_kPa is not None
-                  else np.asarray(self.animation.pressure_range()) / 1e3)
+        if s.pressure_range_kPa is not None:
+            lo, hi = s.pressure_range_kPa
+        else:
+            hi = self.animation.pressure_range(peak=s.structure_colour_by == "peak_pressure")[1] / 1e3
+            lo = hi * 10 ** -PRESSURE_LOG_DECADES if s.pressure_scale == "log" else 0.0
         if hi <= lo:
             hi = lo + max(abs(lo) * 1e-6, 1e-9)
         return float(lo), float(hi)
@@ -343,9 +367,11 @@ class Scene:
         if pressure:
             self._colour_structures()
         self._pressure_bar.SetTitle(PRESSURE_TITLES.get(s.structure_colour_by, ""))
-        self._pressure_bar.SetVisibility(pressure and s.show_colour_bar and s.show_structures)
+        self._pressure_bar.SetVisibility(pressure and s.show_colour_bar and s.show_structures
+                                         and s.structure_opacity > 0)
         if s.follow_structures != old.follow_structures:
-            self.set_view(self._preset)  # frame the structures, or the domain again
+            self._aim(np.asarray(self.plotter.camera.position) - np.asarray(self.plotter.camera.focal_point),
+                      self.plotter.camera.up)  # the structures, or the domain again, seen from where the camera is
         for actor in (self._outline, self._plates):
             if actor is not None:
                 actor.SetVisibility(s.show_boundaries)
@@ -401,7 +427,8 @@ class Scene:
         a = self.animation
         if self.settings.follow_structures and a.structures:
             offsets = self._frame.structure_offset if self._frame is not None else np.zeros((len(a.structures), 3))
-            points = np.concatenate([np.asarray(m.vertices, float) + o for m, o in zip(a.structures, offsets)])
+            points = np.concatenate([np.asarray(a.structures[b].vertices, float) + offsets[b]
+                                     for b in self._followed_ids()])
             lo, hi = points.min(axis=0), points.max(axis=0)
             pad = max(FOLLOW_MARGIN * float(np.max(hi - lo)), FOLLOW_MARGIN_M)
             return tuple(float(v) for pair in zip(lo - pad, hi + pad) for v in pair)
@@ -414,14 +441,17 @@ class Scene:
         if preset not in VIEWS:
             raise ValueError(f"view {preset!r}; expected one of {', '.join(VIEWS)}")
         direction, up = VIEWS[preset]
-        self._preset = preset
+        self._aim(direction, up)
+
+    def _aim(self, direction, up) -> None:
+        """Look at the bounds' centre from along direction (towards the camera), with view-up up, and fit them."""
         b = np.asarray(self.bounds(), dtype=float)
         centre = 0.5 * (b[0::2] + b[1::2])
         size = float(np.linalg.norm(b[1::2] - b[0::2])) or 1.0
         cam = self.plotter.camera
         cam.focal_point = tuple(centre)
         cam.position = tuple(centre + size * np.asarray(direction) / np.linalg.norm(direction))
-        cam.up = up
+        cam.up = tuple(float(c) for c in up)
         self._frame_bounds()
         self.plotter.renderer.camera.is_set = True
         self._followed = None
@@ -489,7 +519,7 @@ class Scene:
         """The floe drawn at display point (x, y) [px] (top-left origin), or None: the first floe the ray meets,
         unless a shown structure at least OCCLUDING_OPACITY opaque is in front of it."""
         fr = self._frame
-        if fr is None or not len(fr.ids):
+        if fr is None or not len(fr.ids) or not self.settings.show_floes:
             return None
         origin, direction = self._ray(x, y)
         a = self.animation

@@ -163,6 +163,7 @@ class ViewerWindow(QMainWindow):
         self._live_range = None
         self.panel.set_quantities(animation.quantities())
         self.panel.set_pressure_available(animation.has_pressure)
+        self.panel.set_follow_available(bool(animation.structures))
         self.scene = Scene(self.plotter, animation, self.view_settings())
         self.scene.set_parallel_projection(self.panel.parallel.isChecked())
         self.panel.set_data_range(*self.scene.colour_range())
