@@ -59,8 +59,8 @@ def distance_to_core_disk(p, c, n, R):
 
 @pytest.fixture(scope="module")
 def pile_run(tmp_path_factory):
-    """Floes drifting at 2 m/s onto a pile that moves at 0.5 m/s: 4 frames (0.3 s), samples every 0.1 s."""
-    return run_to_file(pile_scenario(1.0, frame_interval_s=0.3), tmp_path_factory.mktemp("pile") / "results.nc")
+    """Floes drifting at 2 m/s onto a pile that moves at 0.5 m/s: 4 frames (0 to 0.9 s), samples every 0.1 s."""
+    return run_to_file(pile_scenario(0.9, frame_interval_s=0.3), tmp_path_factory.mktemp("pile") / "results.nc")
 
 
 @pytest.fixture(scope="module")
