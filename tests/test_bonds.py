@@ -297,6 +297,12 @@ def test_hexagonal_sheet_has_six_bonds_inside_and_cracks_and_channels_cut_it():
     n, labels = sim.bonds.clusters(sim.n)
     assert n == 3  # left of the crack, between crack and channel, right of the channel
     assert len(set(labels[x < 9.9])) == 1 and not set(labels[x < 9.9]) & set(labels[x > 10.1])
+    # the rows are centred across the region (10 m holds 11 rows 0.866 m apart, 0.34 m left over); columns start at
+    # the ice edge x_min
+    rows = np.unique(np.round(y, 9))
+    assert len(rows) == 11 and rows[0] - 0.5 * D == pytest.approx(10 - 0.5 * D - rows[-1], abs=1e-9)
+    assert rows[0] - 0.5 * D == pytest.approx(0.5 * (10 - D - 10 * math.sqrt(3) / 2 * D), abs=1e-9)
+    assert x.min() == pytest.approx(0.5 * D, abs=1e-9)
 
 
 def test_irregular_sheet_does_not_overlap_and_is_well_connected():

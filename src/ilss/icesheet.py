@@ -33,9 +33,13 @@ IRREGULAR_COVERAGE = 0.80
 
 
 def hexagonal_centres(x0: float, x1: float, y0: float, y1: float, d: float) -> np.ndarray:
-    """(N, 2) centres of disks of diameter d on a hexagonal lattice inside [x0, x1] x [y0, y1] [m]."""
+    """(N, 2) centres of disks of diameter d on a hexagonal lattice inside [x0, x1] x [y0, y1] [m]: rows sqrt(3)/2 d
+    apart along x, centred across y (a region symmetric about a line along x gives a sheet symmetric about it), each
+    starting at x0 + d/2 (+ d/2 on odd rows: x0 is the ice edge)."""
     dy = math.sqrt(3.0) / 2.0 * d
     rows = np.arange(y0 + d / 2, y1 - d / 2 + 1e-9 * d, dy)
+    if len(rows):
+        rows += 0.5 * (y1 - d / 2 - rows[-1])
     out = []
     for k, y in enumerate(rows):
         xs = np.arange(x0 + d / 2 + (d / 2 if k % 2 else 0.0), x1 - d / 2 + 1e-9 * d, d)

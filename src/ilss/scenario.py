@@ -534,7 +534,10 @@ class ConeShape(_Section):
     cone_height_m: float = Field(3.0, gt=0, description="Height of the conical part, centred on z = 0 [m].")
     neck_diameter_m: float | None = Field(None, gt=0, description="Neck diameter [m]; default: the cone's top.")
     neck_height_m: float = Field(5.0, ge=0, description="Height of the cylindrical neck above the cone [m].")
-    base_depth_m: float | None = Field(None, gt=0, description="Depth of the cylindrical base below [m].")
+    base_depth_m: float | None = Field(None, gt=0, description="Depth below z = 0 to which the cylindrical base "
+                                       "(the column below the cone) reaches [m]; at least "
+                                       "cone_height_m/2 (equal: no base); default cone_height_m/2 + "
+                                       "max(1, cone_height_m/4).")
     segments: int = Field(64, ge=8, le=1024, description="Facets around the axis.")
 
 
