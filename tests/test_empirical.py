@@ -510,6 +510,53 @@ def test_fixed_structures_use_the_ice_speed_and_their_shapes():
     assert not plate.estimates and "no design formula" in plate.note
 
 
+def test_cone_formulas_take_the_cone_at_its_placed_water_line():
+    """A 6 m, 45 deg cone 3 m high placed 1 m lower (position_m[2] = -1): the water line meets it at z = 1 m on the
+    cone, where D = 6 - 2 * 1 / tan 45 = 4 m (the placed mesh's section at z = 0 spans 4 m); the ice rides up to its
+    top, h_r = 1.5 - 1 = 0.5 m, D_T = 6 - 3 / tan 45 = 3 m. A downward-breaking one 0.5 m higher: z = -0.5 m on it,
+    D = 6 - 2 * 0.5 = 5 m, ridden down to its bottom h_r = 1.5 - 0.5 = 1 m, D_T = 3 m."""
+    cone = {"kind": "cone", "waterline_diameter_m": 6.0, "slope_deg": 45.0, "cone_height_m": 3.0}
+    sc = _scenario([{"name": "up", "shape": cone, "position_m": [25.0, 4.0, -1.0]},
+                    {"name": "down", "shape": {**cone, "upward": False}, "position_m": [25.0, -4.0, 0.5]}],
+                   drift_m_s=[0.3, 0.0, 0.0], material={"youngs_modulus_Pa": 2e9})
+    bodies = build_bodies(sc)
+    for body, diameter in zip(bodies, (4.0, 5.0)):
+        section = hull_section(body.placed().vertices, body.placed().triangles, 0.0)
+        assert np.ptp(section[:, :, 0]) == pytest.approx(diameter, rel=1e-9)
+    up, down = scenario_estimates(sc, [None, None])
+    for s, D, h_r, weight in ((up, 4.0, 0.5, 920.0), (down, 5.0, 1.0, 1025.0 - 920.0)):
+        assert s.inputs["D, D_T"] == f"{D:g}, 3 m" and s.inputs["h_r"] == f"{h_r:g} m"
+        kw = dict(diameter_m=D, slope_deg=45.0, thickness_m=0.3, flexural_strength_Pa=0.5e6, friction=0.1)
+        assert _by_method(s)["Ralston (1977)"].value_N == pytest.approx(
+            ralston_load(**kw, top_diameter_m=3.0, ice_density_kg_m3=weight).value_N, rel=1e-12)
+        assert _by_method(s)["Croasdale (ISO 19906)"].value_N == pytest.approx(croasdale_load(
+            **kw, youngs_modulus_Pa=2e9, rubble_height_m=h_r, rubble_angle_deg=40.0, ice_ice_friction=0.2,
+            ice_density_kg_m3=weight).value_N, rel=1e-12)
+        assert _by_method(s)["Elastic plate, edge line load over D (Kerr & Kwak 1993)"].value_N == pytest.approx(
+            elastic_plate_cone_load(**kw, youngs_modulus_Pa=2e9).value_N, rel=1e-12)
+    assert up.inputs["water line"] == ("at z = 1 m on the cone (position_m[2] = -1 m), not its design waterline: "
+                                       "D there, not waterline_diameter_m = 6 m")
+    assert "water line" not in scenario_estimates(_scenario([{"name": "c", "shape": cone}]), [None])[0].inputs
+
+
+def test_a_water_line_that_misses_the_cone_face_or_the_pile_gets_no_formula():
+    cone = {"kind": "cone", "waterline_diameter_m": 6.0, "slope_deg": 45.0, "cone_height_m": 3.0}
+    pile = {"kind": "pile", "diameter_m": 1.0, "bottom_z_m": -10.0, "top_z_m": 5.0}
+    legs = {"kind": "multi_leg", "diameter_m": 1.0, "leg_positions_m": [[0.0, 0.0], [4.0, 0.0]], "bottom_z_m": -3.0,
+            "top_z_m": 5.0}
+    sc = _scenario([{"name": "high", "shape": cone, "position_m": [25.0, 0.0, -1.5]},
+                    {"name": "sunk", "shape": pile, "position_m": [30.0, 0.0, -6.0]},
+                    {"name": "lifted", "shape": legs, "position_m": [40.0, 0.0, 3.0]}])
+    high, sunk, lifted = scenario_estimates(sc, [None] * 3)
+    assert not (high.estimates or high.failed or sunk.estimates or lifted.estimates)
+    assert high.note == ("no design formula: the water line misses the cone's sloping face (body z = -1.5 to 1.5 m): "
+                         "it lies at z = 1.5 m on the structure (position_m[2] = -1.5 m)")
+    assert sunk.note == ("no design formula: the water line misses the pile (body z = -10 to 5 m): it lies at "
+                         "z = 6 m on the structure (position_m[2] = -6 m)")
+    assert lifted.note.startswith("no design formula: the water line misses the legs (body z = -3 to 5 m): it lies "
+                                  "at z = -3 m")
+
+
 def test_a_formula_that_cannot_run_is_reported_not_raised():
     sc = _scenario([{"name": "steep", "shape": {"kind": "cone", "slope_deg": 80.0}, "friction": 0.5}])
     [s] = scenario_estimates(sc, [None])

@@ -14,12 +14,17 @@ water.current_m_s, which carries it (Scenario.ice_velocity_h). Methods by shape 
 - pile: ISO 19906 crushing (C_R of temperate regions, 1.8 MPa) and Korzhavin (I = 2.5, m = 0.9, k = 0.45).
 - multi_leg: the same per leg, times the number of legs (every leg in undisturbed ice: an upper bound).
 - cone: Croasdale (ISO 19906), Ralston, and the elastic plate's first crack and crack along the edge
-  under a line load over D, times xi (ilss.empirical.cones.elastic_plate_cone_load). D = waterline diameter,
-  alpha = slope; the ice rides up (down, for a downward-breaking cone, with the buoyancy rho_w - rho_i as its
-  weight) to the end of the conical part: rubble height h_r = cone_height_m / 2 and top diameter D_T = D -
-  cone_height_m / tan(alpha); rubble porosity 0.3, rubble angle min(45 deg, alpha - 5 deg), rubble friction
-  angle = rubble angle, no cohesion (ILSS-DEM choices: the scenario has no rubble inputs).
+  under a line load over D, times xi (ilss.empirical.cones.elastic_plate_cone_load). alpha = slope; D = the
+  diameter at the water line of the cone as placed, at body height z_b = -position_m[2] (the shape's
+  waterline_diameter_m is D_0 at z_b = 0): D = D_0 - 2 s z_b / tan(alpha), s = 1 upward-breaking, -1 downward.
+  The ice rides up (down, for a downward-breaking cone, with the buoyancy rho_w - rho_i as its weight) to the end
+  of the conical part, z_b = s H/2 (H = cone_height_m): rubble height h_r = H/2 - s z_b and top diameter D_T =
+  D - 2 h_r / tan(alpha) = D_0 - H / tan(alpha); rubble porosity 0.3, rubble angle min(45 deg, alpha - 5 deg),
+  rubble friction angle = rubble angle, no cohesion (ILSS-DEM choices: the scenario has no rubble inputs).
 - plate, tank: no formula.
+
+A cone whose sloping face (-H/2 < z_b < H/2), or a pile or legs whose length (bottom_z_m < z_b < top_z_m), the
+water line misses get no formula, with the reason.
 """
 
 from __future__ import annotations
@@ -104,6 +109,9 @@ def _structure(st: Structure, mesh: TriMesh | None, ice: _Ice, mu: float, v: flo
     inputs = {"h": f"{ice.h:g} m", "v": f"{v:.3g} m/s"}
     if kind in _NO_FORMULA:
         return StructureEstimates(st.name, kind, inputs, note=_NO_FORMULA[kind])
+    miss = _waterline_miss(st)
+    if miss:
+        return StructureEstimates(st.name, kind, inputs, note=miss)
     if kind in ("icebreaker", "file"):
         calls, more = _ship_calls(st, mesh, ice, mu, v)
     elif kind == "cone":
@@ -117,6 +125,26 @@ def _structure(st: Structure, mesh: TriMesh | None, ice: _Ice, mu: float, v: flo
         except ValueError as err:
             failed.append((method, str(err)))
     return StructureEstimates(st.name, kind, {**inputs, **more}, tuple(done), tuple(failed))
+
+
+def _waterline_z(st: Structure) -> float:
+    """Body height of the water line z = 0 [m]: z_b = -position_m[2] (a structure is turned about z only)."""
+    return 0.0 - float(st.position_m[2])  # 0.0 - : no -0
+
+
+def _waterline_miss(st: Structure) -> str:
+    """Why the water line misses a cone's sloping face, or a pile's or legs' length ('' where it meets it)."""
+    shape, z_b = st.shape, _waterline_z(st)
+    if shape.kind == "cone":
+        part, low, high = "cone's sloping face", -shape.cone_height_m / 2, shape.cone_height_m / 2
+    elif shape.kind in ("pile", "multi_leg"):
+        part, low, high = "pile" if shape.kind == "pile" else "legs", shape.bottom_z_m, shape.top_z_m
+    else:
+        return ""
+    if low < z_b < high:
+        return ""
+    return (f"no design formula: the water line misses the {part} (body z = {low:g} to {high:g} m): it lies at "
+            f"z = {z_b:g} m on the structure (position_m[2] = {-z_b:g} m)")
 
 
 def _speed(st: Structure, ice: _Ice, window: tuple[float, float], measured: float | None) -> float:
@@ -215,18 +243,20 @@ def _times_legs(per_leg: Estimate, legs: int) -> Estimate:
 
 
 def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
-    """Croasdale, Ralston and the elastic plate's bracket for a cone; ride-up to the end of the conical part (module
-    docstring)."""
+    """Croasdale, Ralston and the elastic plate's bracket for a cone at its placed water line; ride-up to the end of
+    the conical part (module docstring)."""
     shape = st.shape
-    D, alpha = shape.waterline_diameter_m, shape.slope_deg
-    h_r = shape.cone_height_m / 2
-    D_T = D - shape.cone_height_m / math.tan(math.radians(alpha))
+    alpha, z_b = shape.slope_deg, _waterline_z(st)
+    D, D_T, h_r = _placed_cone(shape, z_b)
     weight = ice.rho_i if shape.upward else ice.rho_w - ice.rho_i
     theta = min(RUBBLE_ANGLE_DEG, alpha - 5.0)
     more = {"mu": f"{mu:g}", "sigma_f": f"{ice.sigma_f / 1e6:.3g} MPa", "E": f"{ice.E / 1e9:.3g} GPa",
-            "nu": f"{ice.nu:g}", "mu_i": f"{ice.mu_i:g}", "D, D_T": f"{D:g}, {D_T:.3g} m", "alpha": f"{alpha:g} deg",
-            "breaking": "upward" if shape.upward else "downward", "h_r": f"{h_r:g} m",
+            "nu": f"{ice.nu:g}", "mu_i": f"{ice.mu_i:g}", "D, D_T": f"{D:.4g}, {D_T:.4g} m", "alpha": f"{alpha:g} deg",
+            "breaking": "upward" if shape.upward else "downward", "h_r": f"{h_r:.4g} m",
             "rubble": f"porosity {RUBBLE_POROSITY:g}, angle {theta:g} deg"}
+    if z_b:
+        more["water line"] = (f"at z = {z_b:g} m on the cone (position_m[2] = {-z_b:g} m), not its design "
+                              f"waterline: D there, not waterline_diameter_m = {shape.waterline_diameter_m:g} m")
 
     def croasdale():
         return croasdale_load(diameter_m=D, slope_deg=alpha, thickness_m=ice.h, flexural_strength_Pa=ice.sigma_f,
@@ -246,6 +276,16 @@ def _cone_calls(st: Structure, ice: _Ice, mu: float) -> tuple[Calls, dict]:
 
     return [("Croasdale (ISO 19906)", croasdale), ("Ralston (1977)", ralston),
             ("Elastic plate, edge line load over D (Kerr & Kwak 1993)", plate)], more
+
+
+def _placed_cone(shape, z_b: float) -> tuple[float, float, float]:
+    """(D, D_T, h_r) [m] of a cone whose water line lies at body height z_b [m]: D = D_0 - 2 s z_b / tan(alpha),
+    h_r = H/2 - s z_b (s = 1 upward-breaking, -1 downward), D_T = D - 2 h_r / tan(alpha)."""
+    cot = 1 / math.tan(math.radians(shape.slope_deg))
+    s = 1.0 if shape.upward else -1.0
+    D = shape.waterline_diameter_m - 2 * s * z_b * cot
+    h_r = shape.cone_height_m / 2 - s * z_b
+    return D, D - 2 * h_r * cot, h_r
 
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
