@@ -398,6 +398,34 @@ def test_a_barge_with_a_wedge_bow_has_its_bow_and_parallel_body_within_its_lengt
           parallel_length_m=p.parallel_length_m)
 
 
+def test_a_blunt_raked_bow_has_the_flare_of_its_vertical_sides():
+    """A barge with vertical sides, 6 m wide, its bottom at -1.5 m from x = -10 to 7 m and its deck at 1 m to x = 11 m:
+    a raked stem with L_bow = 0, whose mid-bow lies on the stem. Waterline 19.4 m (stem at 7 + 4 * 1.5/2.5 = 9.4 m),
+    phi = atan(2.5/4) = 32.005 deg; the sides are vertical: flare 0 (it was 84.3 deg, measured on the stem).
+    A box's vertical stem and a short wedge bow (0.4 m long, 1 m wide at the stem) give 0 too."""
+    import trimesh
+
+    from ilss.mesh import TriMesh
+
+    def hull(corners):
+        h = trimesh.convex.convex_hull(np.array(corners, float))
+        return TriMesh(np.asarray(h.vertices), np.asarray(h.faces), "barge")
+
+    raked = [(x, y, z) for y in (-3.0, 3.0) for x, z in ((-10.0, -1.5), (7.0, -1.5), (-10.0, 1.0), (11.0, 1.0))]
+    p = hull_parameters(hull(raked))
+    assert (p.length_m, p.beam_m, p.draught_m) == pytest.approx((19.4, 6.0, 1.5), rel=1e-9)
+    assert p.stem_angle_deg == pytest.approx(math.degrees(math.atan(2.5 / 4.0)), abs=1e-6)
+    assert p.bow_length_m == pytest.approx(0.0, abs=0.02)
+    assert p.flare_deg == pytest.approx(0.0, abs=1e-6)
+    turned = hull(raked).transformed(heading_deg=120.0, translation=(3.0, 2.0, 0.0))
+    assert hull_parameters(turned, 120.0).flare_deg == pytest.approx(0.0, abs=1e-6)
+    assert hull_parameters(box((-10.0, -2.0, -1.5), (10.0, 2.0, 1.0))).flare_deg == pytest.approx(0.0, abs=1e-6)
+    wedge = [(x, y, z) for z in (-1.5, 1.0) for x, y in ((-10.0, -2.0), (-10.0, 2.0), (9.6, -2.0), (9.6, 2.0),
+                                                          (10.0, -0.5), (10.0, 0.5))]
+    p = hull_parameters(hull(wedge))
+    assert p.bow_length_m == pytest.approx(0.4, abs=0.02) and p.flare_deg == pytest.approx(0.0, abs=1e-6)
+
+
 # --- scenario glue ----------------------------------------------------------------------------------------------
 def _scenario(structures, **ice):
     data = small_ship()

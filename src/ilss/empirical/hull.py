@@ -12,8 +12,9 @@ is read from horizontal sections of the mesh (the closed polygons where the plan
   of the waterline section s aft of the stem, s1 = 0.05 B (the chord of the first few metres).
 - Bow length L_bow: from the stem aft to the first point where the waterline half-width reaches
   FULL_BREADTH x B/2; parallel middle body L_par: the length over which it stays at least that.
-- Flare (from the vertical, at the waterline): at mid-bow (L_bow/2 aft of the stem),
-  atan((y(+dz) - y(-dz)) / (2 dz)) with y the half-width of the sections at z = +-dz.
+- Flare (from the vertical, at the waterline): at mid-bow (L_bow/2 aft of the stem), but at least s1 aft of
+  the foremost points of the sections at z = +-dz (a blunt bow's mid-bow lies on its stem),
+  atan((y(+dz) - y(-dz)) / (2 dz)) with y the half-width of those sections.
 
 A vertex lying exactly on a cutting plane counts as just above it, so a ring of vertices on the
 waterline gives that ring as the section.
@@ -77,10 +78,8 @@ def hull_parameters(mesh: TriMesh, heading_deg: float = 0.0) -> HullParameters:
     bow = x_fp - float(xs[full].max())
     # the samples at full breadth span (count - 1) spacings; at most the length aft of the bow
     parallel = min(float(full.sum() - 1) * (x_fp - x_aft) / (_SAMPLES - 1), x_fp - x_aft - bow)
-    x_mid = np.array([x_fp - 0.5 * bow])
-    flare = math.degrees(math.atan(float(half_width(hull_section(v, tri, dz), x_mid)[0]
-                                         - half_width(hull_section(v, tri, -dz), x_mid)[0]) / (2 * dz)))
-    return HullParameters(x_fp - x_aft, beam, draught, _stem_angle(v, tri, dz), entrance, flare, bow, parallel)
+    return HullParameters(x_fp - x_aft, beam, draught, _stem_angle(v, tri, dz), entrance,
+                          _flare(v, tri, dz, x_fp - 0.5 * bow, s1), bow, parallel)
 
 
 def hull_section(v: np.ndarray, tri: np.ndarray, z: float) -> np.ndarray:
@@ -110,6 +109,14 @@ def half_width(segments: np.ndarray, xs: np.ndarray) -> np.ndarray:
     top = np.where(at, y, -np.inf).max(axis=1, initial=-np.inf)
     bottom = np.where(at, y, np.inf).min(axis=1, initial=np.inf)
     return np.where(np.isfinite(top), 0.5 * (top - bottom), 0.0)
+
+
+def _flare(v: np.ndarray, tri: np.ndarray, dz: float, x_mid: float, s1: float) -> float:
+    """Flare from the vertical [deg]: atan((y(+dz) - y(-dz)) / (2 dz)), y the half-widths of the sections at z = +-dz
+    at x_mid, or s1 aft of the foremost point of either section where that lies aft of x_mid [m]."""
+    upper, lower = hull_section(v, tri, dz), hull_section(v, tri, -dz)
+    x = np.array([min(x_mid, float(upper[:, :, 0].max()) - s1, float(lower[:, :, 0].max()) - s1)])
+    return math.degrees(math.atan(float(half_width(upper, x)[0] - half_width(lower, x)[0]) / (2 * dz)))
 
 
 def _stem_angle(v: np.ndarray, tri: np.ndarray, dz: float) -> float:
