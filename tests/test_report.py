@@ -1,6 +1,7 @@
 """The HTML load report: sections, embedded images, no external references, headless Chromium rendering."""
 
 import base64
+import re
 import shutil
 import subprocess
 from html.parser import HTMLParser
@@ -10,7 +11,7 @@ import pytest
 from test_loads import small_ship
 
 from ilss.loads import ice_resistance
-from ilss.report import build_report, summary_rows
+from ilss.report import _scenario_section, build_report, summary_rows
 from ilss.scenario import scenario_from_dict
 from ilss.simulation import ResultsReporter, Simulation
 
@@ -152,3 +153,57 @@ def test_results_without_structures_give_a_report(tmp_path):
         assert "no structures" in body
     assert len(page.images) == 1 and page.images[0].startswith("data:image/png;base64,")  # the ice field
     assert "http://" not in text and "https://" not in text
+
+
+def _scenario_rows(data) -> dict[str, str]:
+    """The scenario section's table rows of a scenario, name -> the text a user sees."""
+    html = _scenario_section(scenario_from_dict(data)).split("<h3>")[0]
+    return dict(re.findall(r"<tr><td class=l>(.*?)</td><td class=l>(.*?)</td></tr>", html))
+
+
+def test_the_scenario_table_shows_a_level_sheet_and_its_material_not_broken_ice():
+    """A level sheet shows its elements, edges, cracks, channels and the material of its bonds. S = 5 ppt at -10 deg C:
+    v_b = 5 (49.185/10 + 0.532) = 27.2525 ppt, sigma_f = 1.76 exp(-5.88 sqrt(0.0272525)) = 0.66674 MPa, E = 10 (1 -
+    3.51 * 0.0272525) - 1 = 8.0434 GPa; the bonds' tensile strength 0.66674 * 2/(3 * 0.7) = 0.63499 MPa, cohesion
+    2 (1 - sin 30)/(2 cos 30) = 0.57735 MPa."""
+    data = small_ship(duration=1.0)
+    data["ice"] = {"field": "level", "thickness_m": 0.4, "region": {"x_min": 9.0, "x_max": 30.0},
+                   "level": {"element_diameter_m": 0.8, "lattice": "irregular", "fixed_edges": ["x_max", "y_min"],
+                             "cracks": [{"start_m": [20.0, -7.5], "end_m": [20.0, 7.5]}],
+                             "channels": [{"x_min": 9.0, "x_max": 30.0, "y_min": -1.0, "y_max": 1.0}]},
+                   "material": {"salinity_ppt": 5.0, "temperature_C": -10.0}}
+    rows = _scenario_rows(data)
+    assert "ice concentration" not in rows and "floe diameter" not in rows
+    assert rows["ice field"] == "level" and rows["ice thickness"] == "0.4 m"
+    assert rows["element diameter"] == "0.8 m" and rows["lattice"] == "irregular"
+    assert rows["held edges"] == "x_max, y_min"
+    assert rows["cracks"] == "(20, -7.5) to (20, 7.5) m" and rows["channels"] == "x 9 to 30, y -1 to 1 m"
+    assert rows["sheet region"] == "x 9 to 30, y -7.5 to 7.5 m"
+    assert rows["salinity, temperature"] == "S 5 ppt, T -10 deg C: brine volume v_b 27.25 ppt"
+    assert rows["ice material"] == "sigma_f 0.6667 MPa (from S, T), sigma_c 2 MPa, E 8.043 GPa (from S, T), nu 0.3"
+    assert rows["bonds"] == "tensile strength 0.635 MPa, cohesion 0.5774 MPa, friction angle 30 deg"
+    # given values and defaults say so; no salinity row without salinity
+    data["ice"]["material"] = {"flexural_strength_Pa": 0.5e6}
+    data["ice"]["bonds"] = {"breakable": False}
+    rows = _scenario_rows(data)
+    assert "salinity, temperature" not in rows
+    assert rows["ice material"] == ("sigma_f 0.5 MPa (given), sigma_c 2 MPa, E 0.1 GPa (contact.youngs_modulus_Pa), "
+                                    "nu 0.3")
+    assert rows["bonds"] == "tensile strength 0.4762 MPa, cohesion 0.5774 MPa, friction angle 30 deg, unbreakable"
+    data["ice"]["level"] = {}
+    rows = _scenario_rows(data)
+    assert (rows["held edges"], rows["cracks"], rows["channels"]) == ("none", "none", "none")
+
+
+def test_the_scenario_table_keeps_broken_ice_rows_for_floes_and_shows_bonded_floes():
+    data = small_ship(duration=1.0)
+    rows = _scenario_rows(data)
+    assert rows["ice field"] == "floes" and rows["ice concentration"] == "0.4"
+    assert rows["floe diameter"] == "lognormal: mean 1.6 m, spread 0.4 m, 1 to 3 m"
+    assert rows["ice region"] == "x 9 to 55, y -7.5 to 7.5 m"
+    assert not {"element diameter", "ice material", "bonds"} & set(rows)
+    data["ice"].update(field="bonded_floes", level={"element_diameter_m": 0.5})
+    rows = _scenario_rows(data)
+    assert rows["ice concentration"] == "0.4" and rows["floe size"] == "Voronoi cells of seeds about 1.6 m apart"
+    assert rows["element diameter"] == "0.5 m" and rows["ice region"] == "x 9 to 55, y -7.5 to 7.5 m"
+    assert "floe diameter" not in rows and "held edges" not in rows and "ice material" in rows

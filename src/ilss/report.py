@@ -114,22 +114,14 @@ def _section(sid: str, title: str, body: str) -> str:
 
 def _scenario_section(sc) -> str:
     d, ice, w = sc.domain, sc.ice, sc.water
-    dia = ice.diameter
-    r = ice.region
-    def lim(a, side):
-        v = getattr(r, f"{a}_{side}")
-        return _num(getattr(d, f"{a}_{side}") if v is None else v)
-    region = f"x {lim('x', 'min')} to {lim('x', 'max')}, y {lim('y', 'min')} to {lim('y', 'max')} m"
     rows = [
         ["name", _e(sc.name)],
         ["domain", f"x {_num(d.x_min)} to {_num(d.x_max)} m, y {_num(d.y_min)} to {_num(d.y_max)} m, "
                    f"z {_num(d.z_min)} to {_num(d.z_max)} m; periodic x: {d.periodic_x}, y: {d.periodic_y}; "
                    f"{len(d.walls)} wall(s)"],
-        ["ice concentration", _num(ice.concentration)],
+        ["ice field", _e(ice.field)],
         ["ice thickness", f"{_num(ice.thickness_m)} m"],
-        ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
-                          f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
-        ["ice region", region],
+        *(_floe_rows(sc) if ice.field == "floes" else _bonded_rows(sc)),
         ["ice drift", f"{_e([float(v) for v in ice.drift_m_s])} m/s"],
         ["water", (f"density {_num(w.density_kg_m3)} kg/m3, depth {_num(w.depth_m)} m, current "
                    f"{_e([float(v) for v in w.current_m_s])} m/s, wave height {_num(w.waves.height_m)} m"
@@ -150,6 +142,67 @@ def _scenario_section(sc) -> str:
         body += _NO_STRUCTURES
     body += f"<details><summary>scenario (TOML)</summary><pre>{_e(sc.to_toml())}</pre></details>"
     return _section("scenario", "Scenario", body)
+
+
+def _region(sc) -> str:
+    """ice.region, its open sides the domain's [m]."""
+    d, r = sc.domain, sc.ice.region
+
+    def lim(a, side):
+        v = getattr(r, f"{a}_{side}")
+        return _num(getattr(d, f"{a}_{side}") if v is None else v)
+    return f"x {lim('x', 'min')} to {lim('x', 'max')}, y {lim('y', 'min')} to {lim('y', 'max')} m"
+
+
+def _floe_rows(sc) -> list[list[str]]:
+    """Broken ice (ice.field = "floes"): the concentration, the floes' diameter distribution and the ice region."""
+    ice, dia = sc.ice, sc.ice.diameter
+    return [["ice concentration", _num(ice.concentration)],
+            ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
+                              f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
+            ["ice region", _region(sc)]]
+
+
+def _bonded_rows(sc) -> list[list[str]]:
+    """Bonded ice: a level sheet's elements, held edges, cracks, channels and region, or bonded floes' concentration,
+    floe size, elements and region; then the material of the bonds."""
+    ice, lev = sc.ice, sc.ice.level
+    elements = [["element diameter", f"{_num(lev.element_diameter_m)} m"], ["lattice", _e(lev.lattice)]]
+    if ice.field == "bonded_floes":
+        return [["ice concentration", _num(ice.concentration)],
+                ["floe size", f"Voronoi cells of seeds about {_num(ice.diameter.mean_m)} m apart"], *elements,
+                ["ice region", _region(sc)], *_material_rows(sc)]
+    cracks = [f"({_num(c.start_m[0])}, {_num(c.start_m[1])}) to ({_num(c.end_m[0])}, {_num(c.end_m[1])}) m"
+              for c in lev.cracks]
+    channels = [f"x {_num(c.x_min)} to {_num(c.x_max)}, y {_num(c.y_min)} to {_num(c.y_max)} m" for c in lev.channels]
+    return [*elements, ["held edges", _e(", ".join(lev.fixed_edges) or "none")],
+            ["cracks", "; ".join(cracks) or "none"], ["channels", "; ".join(channels) or "none"],
+            ["sheet region", _region(sc)], *_material_rows(sc)]
+
+
+def _material_rows(sc) -> list[list[str]]:
+    """The ice material the bonds use (ilss.material.ice_properties) and the bonds' strengths (ilss.bonds.bond_law);
+    with salinity and temperature, the brine volume v_b they give and which values come from it."""
+    from .bonds import bond_law
+    from .material import ice_properties
+
+    mat, bonds = sc.ice.material, sc.ice.bonds
+    p = ice_properties(sc)
+    law = bond_law(p, bonds.friction_angle_deg, bonds.damping_ratio, bonds.breakable)
+    brine = p.brine_volume_ppt is not None
+
+    def origin(given, default: str) -> str:
+        return "given" if given is not None else "from S, T" if brine else default
+
+    material = (f"sigma_f {_num(p.flexural_strength_Pa, 1e6)} MPa ({origin(mat.flexural_strength_Pa, 'default')}), "
+                f"sigma_c {_num(p.compressive_strength_Pa, 1e6)} MPa, E {_num(p.youngs_modulus_Pa, 1e9)} GPa "
+                f"({origin(mat.youngs_modulus_Pa, 'contact.youngs_modulus_Pa')}), nu {_num(p.poisson_ratio)}")
+    strengths = (f"tensile strength {_num(law.tensile_strength_Pa, 1e6)} MPa, cohesion {_num(law.cohesion_Pa, 1e6)} "
+                 f"MPa, friction angle {_num(bonds.friction_angle_deg)} deg"
+                 f"{'' if bonds.breakable else ', unbreakable'}")
+    brine_rows = [["salinity, temperature", f"S {_num(mat.salinity_ppt)} ppt, T {_num(mat.temperature_C)} deg C: "
+                                             f"brine volume v_b {_num(p.brine_volume_ppt)} ppt"]] if brine else []
+    return [*brine_rows, ["ice material", material], ["bonds", strengths]]
 
 
 def _histories_section(ds, names, starts) -> str:
