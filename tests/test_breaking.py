@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from ilss.analysis.breaking import breaking_summary, ice_breaking
+from ilss.analysis.breaking import breaking_summary, ice_breaking, load_at_breaking
+from ilss.analysis.statistics import peak_heights, signal_stats
 
 D = 0.6  # element diameter [m]
 SHEET = 7  # the sheet's cluster label in CLUSTERS: not 0, so that no label is special
@@ -125,3 +126,21 @@ def test_a_run_without_bonds_or_without_two_frames_is_refused():
         ice_breaking(ds.isel(frame=slice(0, 0)), start_s=0.0)
     with pytest.raises(ValueError, match="no bonds"):
         ice_breaking(ds.drop_vars(["bond_floes", "cluster"]), start_s=0.0)
+
+
+def test_the_load_at_breaking_is_the_mean_of_the_load_peaks_in_the_window():
+    """A load along the drift (+x) of 1 kN with spikes of 30, 40 and 50 kN at 1, 2 and 3 s, one of 45 kN 0.2 s after
+    the 50 (the same breaking: less than 0.5 s apart, the higher kept) and one of 100 kN at 0.3 s, before the window
+    from 0.5 s; 5 kN across the drift: the mean load at breaking is (30 + 40 + 50)/3 = 40 kN."""
+    t = np.round(np.arange(0.0, 4.0 + 1e-9, 0.05), 9)
+    x = np.full(len(t), 1e3)
+    for at, value in ((0.3, 100e3), (1.0, 30e3), (2.0, 40e3), (3.0, 50e3), (3.2, 45e3)):
+        x[np.argmin(abs(t - at))] = value
+    force = np.stack([x, np.full(len(t), 5e3), np.zeros(len(t))], axis=1)[:, None, :]
+    ds = xr.Dataset({"time": ("sample", t), "structure_force": (("sample", "structure", "xyz"), force),
+                     "structure_load_axis": (("structure", "xyz"), [[1.0, 0.0, 0.0]])},
+                    attrs={"scenario": SCENARIO, "structure_load_along": "drift"})
+    assert load_at_breaking(ds, 0, start_s=0.5) == pytest.approx(40e3, rel=1e-12)
+    assert sorted(peak_heights(t, x, start_s=0.5)) == pytest.approx([30e3, 40e3, 50e3], rel=1e-12)
+    assert signal_stats(t, x, start_s=0.5).peaks == 3  # the peaks the statistics count
+    assert np.isnan(load_at_breaking(ds.isel(sample=slice(0, 2)), 0, start_s=0.0))  # too short for a peak

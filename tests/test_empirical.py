@@ -18,6 +18,7 @@ from ilss.empirical import (
     afanasev_indentation,
     croasdale_load,
     elastic_plate_cone_load,
+    fallback_window_notes,
     floating_plate_edge_load,
     hull_parameters,
     iso19906_crushing,
@@ -625,18 +626,75 @@ def results(tmp_path_factory):
     return path
 
 
-def test_report_estimates_pair_each_formula_with_the_dem_load(results):
+def test_report_estimates_pair_each_formula_with_the_dem_statistic_it_compares_with(results):
+    """A ship's formulas (mean resistance) beside the DEM's window mean only; a pile's crushing loads (a peak) beside
+    the window mean and the largest interval mean; no load at breaking without bonds."""
     with xr.open_dataset(results, engine="h5netcdf") as ds:
         sc = parse_scenario(ds.attrs["scenario"])
         rows = report_estimates(ds, sc)
-        dem = {r.structure: r.mean_N for r in ice_resistance(ds)}
-    assert [(r["structure"], r["method"]) for r in rows] == [
-        ("ship", "Lindqvist (1989)"), ("ship", "Riska et al. (1997)"),
-        ("pile", "ISO 19906 crushing"), ("pile", "Korzhavin (1962)")]
-    assert all(set(r) == {"structure", "method", "value_N", "dem_N"} for r in rows)
-    assert [r["dem_N"] for r in rows] == [dem["ship"], dem["ship"], dem["pile"], dem["pile"]]
-    assert dem["ship"] > 0  # the bow met the ice in the window
+        dem = {r.structure: r for r in ice_resistance(ds)}
+    assert [(r["structure"], r["method"], r["gives"]) for r in rows] == [
+        ("ship", "Lindqvist (1989)", "mean resistance"), ("ship", "Riska et al. (1997)", "mean resistance"),
+        ("pile", "ISO 19906 crushing", "crushing load (peak)"), ("pile", "Korzhavin (1962)", "crushing load (peak)")]
+    assert all(set(r) == {"structure", "method", "value_N", "gives", "window", "mean_N", "largest_mean_N",
+                          "breaking_N"} for r in rows)
+    assert [(r["mean_N"], r["largest_mean_N"], r["breaking_N"]) for r in rows] == [
+        (dem["ship"].mean_N, None, None), (dem["ship"].mean_N, None, None),
+        (dem["pile"].mean_N, dem["pile"].largest_mean_N, None), (dem["pile"].mean_N, dem["pile"].largest_mean_N, None)]
+    assert {r["window"] for r in rows} == {"loads.steady_start_s"} and fallback_window_notes(rows) == []
+    assert dem["ship"].mean_N > 0  # the bow met the ice in the window
     # the ship's hull is measured on the mesh stored in the results file, as on the scenario's own mesh
     expected = {e.method: e.value_N for s in scenario_estimates(sc, [b.placed() for b in build_bodies(sc)])
                 for e in s.estimates}
     assert {r["method"]: r["value_N"] for r in rows} == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_fallback_steady_window_is_noted_beside_the_formulas(results):
+    """Without loads.steady_start_s the 1.5 s run's ship is never wholly in the ice: its window is the 2nd half."""
+    with xr.open_dataset(results, engine="h5netcdf") as ds:
+        sc = parse_scenario(ds.attrs["scenario"])
+        sc.loads.steady_start_s = None
+        ds.attrs["scenario"] = sc.to_toml()
+        rows = report_estimates(ds, sc)
+        given = report_estimates(ds, sc, start_s=0.5)
+    assert {r["window"] for r in rows if r["structure"] == "ship"} == {"2nd half (never fully in the ice)"}
+    assert fallback_window_notes(rows)[0] == (
+        "ship: the steady window is a fallback, the run's 2nd half (never fully in the ice): it was never wholly in "
+        "the ice, so a formula for the whole structure in the ice (a ship's Lindqvist and Riska) does not apply to "
+        "that window")
+    assert {r["window"] for r in given} == {"given"} and fallback_window_notes(given) == []
+
+
+@pytest.fixture(scope="module")
+def level_results(tmp_path_factory):
+    """2 s of a 1.5 m, 60 deg cone in a level sheet 0.3 m thick of 0.6 m elements drifting onto it at 0.5 m/s."""
+    data = {"seed": 1,
+            "domain": {"x_min": -4.0, "x_max": 8.0, "y_min": -4.0, "y_max": 4.0, "periodic_x": False,
+                       "periodic_y": False},
+            "ice": {"field": "level", "thickness_m": 0.3, "drift_m_s": [-0.5, 0.0, 0.0],
+                    "region": {"x_min": 0.8, "x_max": 6.0, "y_min": -3.0, "y_max": 3.0},
+                    "level": {"element_diameter_m": 0.6, "fixed_edges": ["x_max"]},
+                    "material": {"youngs_modulus_Pa": 1e9}},
+            "structures": [{"name": "cone", "shape": {"kind": "cone", "waterline_diameter_m": 1.5, "slope_deg": 60.0,
+                                                      "cone_height_m": 1.0, "segments": 24}}],
+            "time": {"duration_s": 2.0},
+            "output": {"frame_interval_s": 0.5, "series_interval_s": 0.05}}
+    path = tmp_path_factory.mktemp("level") / "results.nc"
+    with Simulation(scenario_from_dict(data)) as sim:
+        sim.reporters.append(ResultsReporter(sim, path))
+        sim.run()
+    return path
+
+
+def test_a_cone_in_level_ice_is_set_beside_the_mean_load_at_breaking(level_results):
+    from ilss.analysis.breaking import load_at_breaking
+
+    with xr.open_dataset(level_results, engine="h5netcdf") as ds:
+        rows = report_estimates(ds, parse_scenario(ds.attrs["scenario"]))
+        [r] = ice_resistance(ds)
+        breaking = load_at_breaking(ds, 0, r.start_s)
+    assert [row["method"] for row in rows] == ["Croasdale (ISO 19906)", "Ralston (1977)",
+                                               "Elastic plate, edge line load over D (Kerr & Kwak 1993)"]
+    assert all((row["gives"], row["mean_N"], row["largest_mean_N"], row["breaking_N"])
+               == ("breaking load (peak)", r.mean_N, r.largest_mean_N, breaking) for row in rows)
+    assert r.mean_N < breaking <= r.largest_mean_N  # the peaks are interval means above mean + 1 std

@@ -1,6 +1,7 @@
 """The HTML load report: sections, embedded images, no external references, headless Chromium rendering."""
 
 import base64
+import html
 import re
 import shutil
 import subprocess
@@ -8,11 +9,12 @@ from html.parser import HTMLParser
 
 import numpy as np
 import pytest
+import xarray as xr
 from test_loads import small_ship
 
 from ilss.loads import ice_resistance
 from ilss.report import _scenario_section, build_report, summary_rows
-from ilss.scenario import scenario_from_dict
+from ilss.scenario import parse_scenario, scenario_from_dict
 from ilss.simulation import ResultsReporter, Simulation
 
 SECTIONS = ["scenario", "histories", "statistics", "spectrum", "pressure", "field", "formulas", "run"]
@@ -110,6 +112,8 @@ def test_start_s_overrides_the_steady_window(ship_results, tmp_path):
     assert all(r["start_s"] >= 1.2 for r in rows)
     out = build_report(ship_results, tmp_path / "late.html", start_s=1.2)
     assert "from 1.2 s" in out.read_text(encoding="utf-8")
+    late = ice_resistance(ship_results, start_s=1.2)[0].mean_N  # the formulas' DEM column too
+    assert f"<td>{late / 1e3:.4g}</td></tr>" in _formulas(out)
 
 
 def test_chromium_renders_the_report_without_console_errors(ship_report, tmp_path):
@@ -207,3 +211,33 @@ def test_the_scenario_table_keeps_broken_ice_rows_for_floes_and_shows_bonded_flo
     assert rows["ice concentration"] == "0.4" and rows["floe size"] == "Voronoi cells of seeds about 1.6 m apart"
     assert rows["element diameter"] == "0.5 m" and rows["ice region"] == "x 9 to 55, y -7.5 to 7.5 m"
     assert "floe diameter" not in rows and "held edges" not in rows and "ice material" in rows
+
+
+def _formulas(path) -> str:
+    return path.read_text(encoding="utf-8").split('<section id="formulas">')[1].split("</section>")[0]
+
+
+def test_the_formulas_table_names_the_dem_statistic_beside_each_formula(ship_results, ship_report, tmp_path):
+    """A ship's formulas give its mean resistance: beside the DEM's window mean, in a column that says so; a window
+    that falls back to the run's second half is noted (a full-ship formula does not apply to it)."""
+    from ilss.empirical import report_estimates
+
+    formulas = _formulas(ship_report)
+    assert ("<tr><th class=l>structure</th><th class=l>method</th><th class=l>the formula gives</th>"
+            "<th>estimate [kN]</th><th>DEM window mean [kN]</th></tr>") in formulas
+    with xr.open_dataset(ship_results, engine="h5netcdf") as ds:
+        [lindqvist, _] = report_estimates(ds, parse_scenario(ds.attrs["scenario"]))
+    mean = ice_resistance(ship_results)[0].mean_N
+    assert (f"<tr><td class=l>ship</td><td class=l>Lindqvist (1989)</td><td class=l>mean resistance</td>"
+            f"<td>{lindqvist['value_N'] / 1e3:.4g}</td><td>{mean / 1e3:.4g}</td></tr>") in formulas
+    assert html.escape("a ship's formulas give its mean ice resistance, to compare with the window mean") in formulas
+    assert "fallback" not in formulas
+    with xr.open_dataset(ship_results, engine="h5netcdf") as ds:
+        sc = parse_scenario(ds.attrs["scenario"])
+        sc.loads.steady_start_s = None  # the ship is never wholly in the ice in 1.5 s
+        ds.attrs["scenario"] = sc.to_toml()
+        out = build_report(ds.load(), tmp_path / "fallback.html")
+    note = ("ship: the steady window is a fallback, the run's 2nd half (never fully in the ice): it was never wholly "
+            "in the ice, so a formula for the whole structure in the ice (a ship's Lindqvist and Riska) does not apply "
+            "to that window")
+    assert f'<p class="note">{html.escape(note)}</p>' in _formulas(out)

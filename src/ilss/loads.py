@@ -21,6 +21,12 @@ from .scenario import ScenarioError, parse_scenario
 from .structures import heading_vector, load_axis
 
 
+#: how steady_start chose a fallback window, the run's second half: a moving structure never wholly in the ice, a
+#: fixed one the ice never touched
+NEVER_IN_ICE = "2nd half (never fully in the ice)"
+NO_CONTACT = "2nd half (no contact)"
+
+
 @dataclass(frozen=True)
 class Resistance:
     """Longitudinal ice load statistics of one structure over its steady window [N, s]."""
@@ -73,11 +79,11 @@ def steady_start(ds: xr.Dataset, k: int) -> tuple[float, str]:
         inside = np.nonzero(rear0 + origin - origin[0] >= edge)[0]
         if len(inside) and time[inside[0]] <= 0.8 * time[-1]:
             return float(time[inside[0]]), "fully in the ice"
-        return float(0.5 * time[-1]), "2nd half (never fully in the ice)"
+        return float(0.5 * time[-1]), NEVER_IN_ICE
     touched = np.nonzero(ds["structure_contacts"].values[:, k] > 0)[0]
     if len(touched):
         return float(time[touched[0]]), "from first contact"
-    return float(0.5 * time[-1]), "2nd half (no contact)"
+    return float(0.5 * time[-1]), NO_CONTACT
 
 
 def ice_resistance(results, start_s: float | None = None) -> list[Resistance]:

@@ -417,15 +417,30 @@ def _breaking_section(ds, starts) -> str:
     return _section("breaking", "Ice breaking", body)
 
 
-def _formulas_section(ds, sc) -> str:
-    from .empirical.estimates import broken_ice_note, report_estimates
+#: the design-formula table's DEM columns: (header, report_estimates' key)
+_DEM_COLUMNS = (("DEM window mean [kN]", "mean_N"), ("DEM largest interval mean [kN]", "largest_mean_N"),
+                ("DEM mean load at breaking [kN]", "breaking_N"))
+_FORMULAS_NOTE = ("each formula beside the DEM statistics over the steady window (as in the statistics above) that "
+                  "compare with it: a ship's formulas give its mean ice resistance, to compare with the window mean; a "
+                  "structure's breaking or crushing formulas give the peak of the load cycle, which lies between the "
+                  "window mean and the largest interval mean (output.series_interval_s) and, in bonded ice, compares "
+                  "with the mean load at breaking: the mean of the load's peaks above mean + 1 std, at least 0.5 s "
+                  "apart, one per breaking (ilss.analysis.breaking.load_at_breaking; docs/validation.md compares "
+                  "cones by it)")
 
-    rows = [[_e(r.get("structure", "")), _e(r.get("method", "")), _num(r.get("value_N"), 1e3),
-             _num(r.get("dem_N"), 1e3)] for r in report_estimates(ds, sc)]
-    note = broken_ice_note(sc)
+
+def _formulas_section(ds, sc, start_s: float | None) -> str:
+    from .empirical.estimates import broken_ice_note, fallback_window_notes, report_estimates
+
+    rows = report_estimates(ds, sc, start_s)
+    columns = [(h, key) for h, key in _DEM_COLUMNS if any(r[key] is not None for r in rows)]
+    table = [[_e(r["structure"]), _e(r["method"]), _e(r["gives"]), _num(r["value_N"], 1e3),
+              *(_num(r[key], 1e3) for _, key in columns)] for r in rows]
+    notes = [_FORMULAS_NOTE, *fallback_window_notes(rows), broken_ice_note(sc)]
     return _section("formulas", "Design formulas",
-                    _table(["structure", "method", "estimate [kN]", "DEM [kN]"], rows, left=2)
-                    + (f'<p class="note">{_e(note)}</p>' if note else ""))
+                    _table(["structure", "method", "the formula gives", "estimate [kN]", *(h for h, _ in columns)],
+                           table, left=3)
+                    + "".join(f'<p class="note">{_e(n)}</p>' for n in notes if n))
 
 
 def _run_section(ds) -> str:
@@ -456,7 +471,7 @@ def build_report(results, out_html, start_s: float | None = None) -> Path:
         step_peaks = {r.structure: r.peak_N for r in ice_resistance(ds, start_s)} if names else {}
         parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows, step_peaks),
                  _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
-                 _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc),
+                 _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc, start_s),
                  _run_section(ds)]
     finally:
         if opened:

@@ -20,6 +20,8 @@ with v_ice the velocity the sheet's held edges keep (ice.drift_m_s, whatever the
 else the ice's velocity over the ground (Scenario.ice_velocity_h: the drift, or the current that carries ice at
 rest), so that the bonds broken per metre of advance and the advance per piece can be compared between runs and with
 field observations. For ice that the current or its drift does not keep moving it is an upper bound.
+
+The mean load at breaking (load_at_breaking) is the mean of the load's peaks over the window, one per breaking.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from ilss.analysis.statistics import peak_heights
 from ilss.loads import load_direction, open_results, steady_start
 from ilss.results import median_interval
 from ilss.scenario import parse_scenario
@@ -175,6 +178,22 @@ def _ice_breaking(ds: xr.Dataset, k: int, start_s: float | None, end_s: float | 
         in_sheet = in_sheet_next
     return IceBreaking(t0, t1, bonds, advance, np.array(elements, int), np.array(length, float),
                        np.array(width, float), d, cell)
+
+
+def load_at_breaking(results, k: int = 0, start_s: float | None = None) -> float:
+    """The mean load at breaking of structure k [N]: the mean of its load peaks along the reported load axis
+    (ilss.loads.load_direction) from start_s (default its steady start) to the end, the local maxima above mean + 1 std
+    at least 0.5 s apart (ilss.analysis.statistics.peak_heights), one per breaking of the sheet; nan without peaks.
+    docs/validation.md compares cones by it."""
+    ds = open_results(results)
+    try:
+        e = load_direction(ds, k, parse_scenario(ds.attrs["scenario"], "results scenario"))[0]
+        start = steady_start(ds, k)[0] if start_s is None else start_s
+        peaks = peak_heights(ds["time"].values, ds["structure_force"].values[:, k] @ e, start_s=start)
+    finally:
+        if ds is not results:
+            ds.close()
+    return float(peaks.mean()) if len(peaks) else float("nan")
 
 
 def breaking_summary(b: IceBreaking) -> str:

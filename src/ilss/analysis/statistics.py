@@ -86,8 +86,7 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
         nan = float("nan")
         return SignalStats(nan, nan, nan, nan, nan, nan, 0, nan, 0, nan, nan)
     mean, std = float(xw.mean()), float(xw.std())
-    distance = max(1, int(round(min_separation_s / median_interval(tw, np.nan)))) if n > 1 else 1
-    peaks = len(find_peaks(xw, height=mean + std, distance=distance)[0]) if n > 2 else 0
+    peaks = len(_peaks(tw, xw, min_separation_s))
     f, psd = _spectrum(tw, xw, None)
     pos = f > 0
     steady = std <= 1e-12 * max(abs(mean), np.finfo(float).tiny)  # a constant signal has no peak frequency
@@ -95,6 +94,19 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
     p95, p99 = np.percentile(xw, [95.0, 99.0])
     return SignalStats(mean, std, float(xw.min()), float(xw.max()), float(p95), float(p99), int(peaks),
                        peak_f, n, float(tw[0]), float(tw[-1]))
+
+
+def peak_heights(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> np.ndarray:
+    """The values of x at its peaks over start_s <= t <= end_s [s], those SignalStats.peaks counts: local maxima
+    above mean + 1 std, at least min_separation_s apart (scipy.signal.find_peaks); none in fewer than 3 samples."""
+    return _peaks(*_window(t, x, start_s, end_s), min_separation_s)
+
+
+def _peaks(tw: np.ndarray, xw: np.ndarray, min_separation_s: float) -> np.ndarray:
+    if len(xw) <= 2:
+        return np.zeros(0)
+    distance = max(1, int(round(min_separation_s / median_interval(tw, np.nan))))
+    return xw[find_peaks(xw, height=xw.mean() + xw.std(), distance=distance)[0]]
 
 
 QUANTITIES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz", "resistance")

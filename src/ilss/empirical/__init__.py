@@ -13,7 +13,14 @@ lists each one with its symbols, source and range of validity.
 
 from .common import Estimate
 from .cones import croasdale_load, elastic_plate_cone_load, ralston_load
-from .estimates import StructureEstimates, print_formulas, report_estimates, results_estimates, scenario_estimates
+from .estimates import (
+    StructureEstimates,
+    fallback_window_notes,
+    print_formulas,
+    report_estimates,
+    results_estimates,
+    scenario_estimates,
+)
 from .hull import HullParameters, hull_parameters
 from .piles import ISO_REFERENCE_STRENGTH_PA, afanasev_indentation, iso19906_crushing, korzhavin_load
 from .plates import PlateEdgeLoad, characteristic_length, floating_plate_edge_load
@@ -22,7 +29,7 @@ from .ships import lindqvist_resistance, riska_resistance
 __all__ = [
     "ISO_REFERENCE_STRENGTH_PA", "Estimate", "HullParameters", "PlateEdgeLoad", "StructureEstimates",
     "afanasev_indentation", "characteristic_length", "croasdale_load", "elastic_plate_cone_load",
-    "floating_plate_edge_load", "hull_parameters", "iso19906_crushing", "korzhavin_load", "lindqvist_resistance",
-    "print_formulas", "ralston_load", "report_estimates", "results_estimates", "riska_resistance",
-    "scenario_estimates",
+    "fallback_window_notes", "floating_plate_edge_load", "hull_parameters", "iso19906_crushing", "korzhavin_load",
+    "lindqvist_resistance", "print_formulas", "ralston_load", "report_estimates", "results_estimates",
+    "riska_resistance", "scenario_estimates",
 ]

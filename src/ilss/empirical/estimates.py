@@ -51,6 +51,10 @@ ISO_REGION = "temperate"
 RUBBLE_POROSITY = 0.3
 RUBBLE_ANGLE_DEG = 45.0
 _NO_FORMULA = {"plate": "no design formula for an inclined plate", "tank": "no design formula for tank walls"}
+_SHIPS = ("icebreaker", "file")
+#: what a kind's formulas give: a ship's mean ice resistance, a structure's peak of the load cycle
+_GIVES = {"icebreaker": "mean resistance", "file": "mean resistance", "cone": "breaking load (peak)",
+          "pile": "crushing load (peak)", "multi_leg": "crushing load (peak)"}
 Calls = list[tuple[str, Callable[[], Estimate]]]  # (method, the formula with the structure's inputs)
 
 
@@ -112,7 +116,7 @@ def _structure(st: Structure, mesh: TriMesh | None, ice: _Ice, mu: float, v: flo
     miss = _waterline_miss(st)
     if miss:
         return StructureEstimates(st.name, kind, inputs, note=miss)
-    if kind in ("icebreaker", "file"):
+    if kind in _SHIPS:
         calls, more = _ship_calls(st, mesh, ice, mu, v)
     elif kind == "cone":
         calls, more = _cone_calls(st, ice, mu)
@@ -346,35 +350,59 @@ def _detail(key: str, value: float) -> str:
 
 
 # --- the report hook -----------------------------------------------------------------------------------------
-def report_estimates(ds, scenario: Scenario) -> list[dict]:
-    """Rows of the report's design-formula table: structure, method, value_N (estimate) and dem_N (DEM mean load).
+def report_estimates(ds, scenario: Scenario, start_s: float | None = None) -> list[dict]:
+    """Rows of the report's design-formula table, each formula beside the DEM statistics that compare with it [N].
 
-    dem_N = the mean of ilss.loads.ice_resistance over the steady window: a ship's ice resistance, a fixed
-    structure's load along the ice drift. The hulls are measured on the meshes stored in the results file.
+    structure, method, value_N (the estimate), gives (what the formula gives), window (how the steady window was
+    chosen: ilss.loads.steady_start, or "given" from start_s [s]); over that window, of ilss.loads.ice_resistance (a
+    ship's ice resistance, a fixed structure's load along the ice drift): mean_N, the window mean; for a structure's
+    peak (breaking, crushing) load also largest_mean_N, the largest interval mean, and in bonded ice breaking_N, the
+    mean load at breaking (ilss.analysis.breaking.load_at_breaking); None where they do not compare. The hulls are
+    measured on the meshes stored in the results file.
     """
+    from ..analysis.breaking import has_bonds, load_at_breaking
     from ..loads import ice_resistance
 
-    dem = {r.structure: r.mean_N for r in ice_resistance(ds)}
+    bonded = has_bonds(ds)
     rows = []
-    for s in results_estimates(ds, scenario):
-        d = dem.get(s.name)
-        rows += [{"structure": s.name, "method": e.method, "value_N": e.value_N, "dem_N": d} for e in s.estimates]
-        rows += [{"structure": s.name, "method": f"{m} (not evaluated: {why})", "value_N": None, "dem_N": d}
-                 for m, why in s.failed]
-        if s.note:
-            rows.append({"structure": s.name, "method": s.note, "value_N": None, "dem_N": d})
+    pairs = zip(results_estimates(ds, scenario, start_s), ice_resistance(ds, start_s), strict=True)
+    for k, (s, r) in enumerate(pairs):
+        peak = s.kind not in _SHIPS
+        dem = {"gives": _GIVES.get(s.kind, ""), "window": r.window, "mean_N": r.mean_N,
+               "largest_mean_N": r.largest_mean_N if peak else None,
+               "breaking_N": load_at_breaking(ds, k, r.start_s) if peak and bonded else None}
+        rows += [{"structure": s.name, "method": m, "value_N": v, **dem} for m, v in _methods(s)]
     return rows
 
 
-def results_estimates(ds, scenario: Scenario) -> list[StructureEstimates]:
+def _methods(s: StructureEstimates) -> list[tuple[str, float | None]]:
+    """(method, value [N]) of each formula, those not evaluated (with why) and the note, for the report's table."""
+    failed = [(f"{m} (not evaluated: {why})", None) for m, why in s.failed]
+    return [(e.method, e.value_N) for e in s.estimates] + failed + ([(s.note, None)] if s.note else [])
+
+
+def fallback_window_notes(rows: list[dict]) -> list[str]:
+    """A note for each structure of report_estimates' rows whose steady window is a fallback (ilss.loads.steady_start):
+    what it means for the formulas."""
+    from ..loads import NEVER_IN_ICE, NO_CONTACT
+
+    meaning = {NEVER_IN_ICE: "it was never wholly in the ice, so a formula for the whole structure in the ice (a "
+                             "ship's Lindqvist and Riska) does not apply to that window",
+               NO_CONTACT: "the ice never touched it, so no formula compares with its DEM loads"}
+    windows = dict.fromkeys((r["structure"], r["window"]) for r in rows)
+    return [f"{name}: the steady window is a fallback, the run's {how}: {meaning[how]}"
+            for name, how in windows if how in meaning]
+
+
+def results_estimates(ds, scenario: Scenario, start_s: float | None = None) -> list[StructureEstimates]:
     """The design formulas for each structure of a results file, its hulls measured on the stored meshes and its
-    speed the run's mean over the steady window (ilss.loads.steady_start)."""
+    speed the run's mean over the steady window (from start_s [s], default ilss.loads.steady_start)."""
     from ..loads import steady_start
 
     count = ds.sizes.get("structure", 0)
     speeds = []
     for k in range(count):
-        sel = ds["time"].values >= steady_start(ds, k)[0]
+        sel = ds["time"].values >= (steady_start(ds, k)[0] if start_s is None else start_s)
         speeds.append(float(ds["structure_speed"].values[sel, k].mean()) if sel.any() else None)
     return scenario_estimates(scenario, [_results_mesh(ds, k) for k in range(count)], speeds)
 
