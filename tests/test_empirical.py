@@ -18,6 +18,7 @@ from ilss.empirical import (
     afanasev_indentation,
     croasdale_load,
     elastic_plate_cone_load,
+    fallback_window_notes,
     floating_plate_edge_load,
     hull_parameters,
     iso19906_crushing,
@@ -398,6 +399,34 @@ def test_a_barge_with_a_wedge_bow_has_its_bow_and_parallel_body_within_its_lengt
           parallel_length_m=p.parallel_length_m)
 
 
+def test_a_blunt_raked_bow_has_the_flare_of_its_vertical_sides():
+    """A barge with vertical sides, 6 m wide, its bottom at -1.5 m from x = -10 to 7 m and its deck at 1 m to x = 11 m:
+    a raked stem with L_bow = 0, whose mid-bow lies on the stem. Waterline 19.4 m (stem at 7 + 4 * 1.5/2.5 = 9.4 m),
+    phi = atan(2.5/4) = 32.005 deg; the sides are vertical: flare 0 (it was 84.3 deg, measured on the stem).
+    A box's vertical stem and a short wedge bow (0.4 m long, 1 m wide at the stem) give 0 too."""
+    import trimesh
+
+    from ilss.mesh import TriMesh
+
+    def hull(corners):
+        h = trimesh.convex.convex_hull(np.array(corners, float))
+        return TriMesh(np.asarray(h.vertices), np.asarray(h.faces), "barge")
+
+    raked = [(x, y, z) for y in (-3.0, 3.0) for x, z in ((-10.0, -1.5), (7.0, -1.5), (-10.0, 1.0), (11.0, 1.0))]
+    p = hull_parameters(hull(raked))
+    assert (p.length_m, p.beam_m, p.draught_m) == pytest.approx((19.4, 6.0, 1.5), rel=1e-9)
+    assert p.stem_angle_deg == pytest.approx(math.degrees(math.atan(2.5 / 4.0)), abs=1e-6)
+    assert p.bow_length_m == pytest.approx(0.0, abs=0.02)
+    assert p.flare_deg == pytest.approx(0.0, abs=1e-6)
+    turned = hull(raked).transformed(heading_deg=120.0, translation=(3.0, 2.0, 0.0))
+    assert hull_parameters(turned, 120.0).flare_deg == pytest.approx(0.0, abs=1e-6)
+    assert hull_parameters(box((-10.0, -2.0, -1.5), (10.0, 2.0, 1.0))).flare_deg == pytest.approx(0.0, abs=1e-6)
+    wedge = [(x, y, z) for z in (-1.5, 1.0) for x, y in ((-10.0, -2.0), (-10.0, 2.0), (9.6, -2.0), (9.6, 2.0),
+                                                          (10.0, -0.5), (10.0, 0.5))]
+    p = hull_parameters(hull(wedge))
+    assert p.bow_length_m == pytest.approx(0.4, abs=0.02) and p.flare_deg == pytest.approx(0.0, abs=1e-6)
+
+
 # --- scenario glue ----------------------------------------------------------------------------------------------
 def _scenario(structures, **ice):
     data = small_ship()
@@ -510,6 +539,53 @@ def test_fixed_structures_use_the_ice_speed_and_their_shapes():
     assert not plate.estimates and "no design formula" in plate.note
 
 
+def test_cone_formulas_take_the_cone_at_its_placed_water_line():
+    """A 6 m, 45 deg cone 3 m high placed 1 m lower (position_m[2] = -1): the water line meets it at z = 1 m on the
+    cone, where D = 6 - 2 * 1 / tan 45 = 4 m (the placed mesh's section at z = 0 spans 4 m); the ice rides up to its
+    top, h_r = 1.5 - 1 = 0.5 m, D_T = 6 - 3 / tan 45 = 3 m. A downward-breaking one 0.5 m higher: z = -0.5 m on it,
+    D = 6 - 2 * 0.5 = 5 m, ridden down to its bottom h_r = 1.5 - 0.5 = 1 m, D_T = 3 m."""
+    cone = {"kind": "cone", "waterline_diameter_m": 6.0, "slope_deg": 45.0, "cone_height_m": 3.0}
+    sc = _scenario([{"name": "up", "shape": cone, "position_m": [25.0, 4.0, -1.0]},
+                    {"name": "down", "shape": {**cone, "upward": False}, "position_m": [25.0, -4.0, 0.5]}],
+                   drift_m_s=[0.3, 0.0, 0.0], material={"youngs_modulus_Pa": 2e9})
+    bodies = build_bodies(sc)
+    for body, diameter in zip(bodies, (4.0, 5.0)):
+        section = hull_section(body.placed().vertices, body.placed().triangles, 0.0)
+        assert np.ptp(section[:, :, 0]) == pytest.approx(diameter, rel=1e-9)
+    up, down = scenario_estimates(sc, [None, None])
+    for s, D, h_r, weight in ((up, 4.0, 0.5, 920.0), (down, 5.0, 1.0, 1025.0 - 920.0)):
+        assert s.inputs["D, D_T"] == f"{D:g}, 3 m" and s.inputs["h_r"] == f"{h_r:g} m"
+        kw = dict(diameter_m=D, slope_deg=45.0, thickness_m=0.3, flexural_strength_Pa=0.5e6, friction=0.1)
+        assert _by_method(s)["Ralston (1977)"].value_N == pytest.approx(
+            ralston_load(**kw, top_diameter_m=3.0, ice_density_kg_m3=weight).value_N, rel=1e-12)
+        assert _by_method(s)["Croasdale (ISO 19906)"].value_N == pytest.approx(croasdale_load(
+            **kw, youngs_modulus_Pa=2e9, rubble_height_m=h_r, rubble_angle_deg=40.0, ice_ice_friction=0.2,
+            ice_density_kg_m3=weight).value_N, rel=1e-12)
+        assert _by_method(s)["Elastic plate, edge line load over D (Kerr & Kwak 1993)"].value_N == pytest.approx(
+            elastic_plate_cone_load(**kw, youngs_modulus_Pa=2e9).value_N, rel=1e-12)
+    assert up.inputs["water line"] == ("at z = 1 m on the cone (position_m[2] = -1 m), not its design waterline: "
+                                       "D there, not waterline_diameter_m = 6 m")
+    assert "water line" not in scenario_estimates(_scenario([{"name": "c", "shape": cone}]), [None])[0].inputs
+
+
+def test_a_water_line_that_misses_the_cone_face_or_the_pile_gets_no_formula():
+    cone = {"kind": "cone", "waterline_diameter_m": 6.0, "slope_deg": 45.0, "cone_height_m": 3.0}
+    pile = {"kind": "pile", "diameter_m": 1.0, "bottom_z_m": -10.0, "top_z_m": 5.0}
+    legs = {"kind": "multi_leg", "diameter_m": 1.0, "leg_positions_m": [[0.0, 0.0], [4.0, 0.0]], "bottom_z_m": -3.0,
+            "top_z_m": 5.0}
+    sc = _scenario([{"name": "high", "shape": cone, "position_m": [25.0, 0.0, -1.5]},
+                    {"name": "sunk", "shape": pile, "position_m": [30.0, 0.0, -6.0]},
+                    {"name": "lifted", "shape": legs, "position_m": [40.0, 0.0, 3.0]}])
+    high, sunk, lifted = scenario_estimates(sc, [None] * 3)
+    assert not (high.estimates or high.failed or sunk.estimates or lifted.estimates)
+    assert high.note == ("no design formula: the water line misses the cone's sloping face (body z = -1.5 to 1.5 m): "
+                         "it lies at z = 1.5 m on the structure (position_m[2] = -1.5 m)")
+    assert sunk.note == ("no design formula: the water line misses the pile (body z = -10 to 5 m): it lies at "
+                         "z = 6 m on the structure (position_m[2] = -6 m)")
+    assert lifted.note.startswith("no design formula: the water line misses the legs (body z = -3 to 5 m): it lies "
+                                  "at z = -3 m")
+
+
 def test_a_formula_that_cannot_run_is_reported_not_raised():
     sc = _scenario([{"name": "steep", "shape": {"kind": "cone", "slope_deg": 80.0}, "friction": 0.5}])
     [s] = scenario_estimates(sc, [None])
@@ -550,18 +626,75 @@ def results(tmp_path_factory):
     return path
 
 
-def test_report_estimates_pair_each_formula_with_the_dem_load(results):
+def test_report_estimates_pair_each_formula_with_the_dem_statistic_it_compares_with(results):
+    """A ship's formulas (mean resistance) beside the DEM's window mean only; a pile's crushing loads (a peak) beside
+    the window mean and the largest interval mean; no load at breaking without bonds."""
     with xr.open_dataset(results, engine="h5netcdf") as ds:
         sc = parse_scenario(ds.attrs["scenario"])
         rows = report_estimates(ds, sc)
-        dem = {r.structure: r.mean_N for r in ice_resistance(ds)}
-    assert [(r["structure"], r["method"]) for r in rows] == [
-        ("ship", "Lindqvist (1989)"), ("ship", "Riska et al. (1997)"),
-        ("pile", "ISO 19906 crushing"), ("pile", "Korzhavin (1962)")]
-    assert all(set(r) == {"structure", "method", "value_N", "dem_N"} for r in rows)
-    assert [r["dem_N"] for r in rows] == [dem["ship"], dem["ship"], dem["pile"], dem["pile"]]
-    assert dem["ship"] > 0  # the bow met the ice in the window
+        dem = {r.structure: r for r in ice_resistance(ds)}
+    assert [(r["structure"], r["method"], r["gives"]) for r in rows] == [
+        ("ship", "Lindqvist (1989)", "mean resistance"), ("ship", "Riska et al. (1997)", "mean resistance"),
+        ("pile", "ISO 19906 crushing", "crushing load (peak)"), ("pile", "Korzhavin (1962)", "crushing load (peak)")]
+    assert all(set(r) == {"structure", "method", "value_N", "gives", "window", "mean_N", "largest_mean_N",
+                          "breaking_N"} for r in rows)
+    assert [(r["mean_N"], r["largest_mean_N"], r["breaking_N"]) for r in rows] == [
+        (dem["ship"].mean_N, None, None), (dem["ship"].mean_N, None, None),
+        (dem["pile"].mean_N, dem["pile"].largest_mean_N, None), (dem["pile"].mean_N, dem["pile"].largest_mean_N, None)]
+    assert {r["window"] for r in rows} == {"loads.steady_start_s"} and fallback_window_notes(rows) == []
+    assert dem["ship"].mean_N > 0  # the bow met the ice in the window
     # the ship's hull is measured on the mesh stored in the results file, as on the scenario's own mesh
     expected = {e.method: e.value_N for s in scenario_estimates(sc, [b.placed() for b in build_bodies(sc)])
                 for e in s.estimates}
     assert {r["method"]: r["value_N"] for r in rows} == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_fallback_steady_window_is_noted_beside_the_formulas(results):
+    """Without loads.steady_start_s the 1.5 s run's ship is never wholly in the ice: its window is the 2nd half."""
+    with xr.open_dataset(results, engine="h5netcdf") as ds:
+        sc = parse_scenario(ds.attrs["scenario"])
+        sc.loads.steady_start_s = None
+        ds.attrs["scenario"] = sc.to_toml()
+        rows = report_estimates(ds, sc)
+        given = report_estimates(ds, sc, start_s=0.5)
+    assert {r["window"] for r in rows if r["structure"] == "ship"} == {"2nd half (never fully in the ice)"}
+    assert fallback_window_notes(rows)[0] == (
+        "ship: the steady window is a fallback, the run's 2nd half (never fully in the ice): it was never wholly in "
+        "the ice, so a formula for the whole structure in the ice (a ship's Lindqvist and Riska) does not apply to "
+        "that window")
+    assert {r["window"] for r in given} == {"given"} and fallback_window_notes(given) == []
+
+
+@pytest.fixture(scope="module")
+def level_results(tmp_path_factory):
+    """2 s of a 1.5 m, 60 deg cone in a level sheet 0.3 m thick of 0.6 m elements drifting onto it at 0.5 m/s."""
+    data = {"seed": 1,
+            "domain": {"x_min": -4.0, "x_max": 8.0, "y_min": -4.0, "y_max": 4.0, "periodic_x": False,
+                       "periodic_y": False},
+            "ice": {"field": "level", "thickness_m": 0.3, "drift_m_s": [-0.5, 0.0, 0.0],
+                    "region": {"x_min": 0.8, "x_max": 6.0, "y_min": -3.0, "y_max": 3.0},
+                    "level": {"element_diameter_m": 0.6, "fixed_edges": ["x_max"]},
+                    "material": {"youngs_modulus_Pa": 1e9}},
+            "structures": [{"name": "cone", "shape": {"kind": "cone", "waterline_diameter_m": 1.5, "slope_deg": 60.0,
+                                                      "cone_height_m": 1.0, "segments": 24}}],
+            "time": {"duration_s": 2.0},
+            "output": {"frame_interval_s": 0.5, "series_interval_s": 0.05}}
+    path = tmp_path_factory.mktemp("level") / "results.nc"
+    with Simulation(scenario_from_dict(data)) as sim:
+        sim.reporters.append(ResultsReporter(sim, path))
+        sim.run()
+    return path
+
+
+def test_a_cone_in_level_ice_is_set_beside_the_mean_load_at_breaking(level_results):
+    from ilss.analysis.breaking import load_at_breaking
+
+    with xr.open_dataset(level_results, engine="h5netcdf") as ds:
+        rows = report_estimates(ds, parse_scenario(ds.attrs["scenario"]))
+        [r] = ice_resistance(ds)
+        breaking = load_at_breaking(ds, 0, r.start_s)
+    assert [row["method"] for row in rows] == ["Croasdale (ISO 19906)", "Ralston (1977)",
+                                               "Elastic plate, edge line load over D (Kerr & Kwak 1993)"]
+    assert all((row["gives"], row["mean_N"], row["largest_mean_N"], row["breaking_N"])
+               == ("breaking load (peak)", r.mean_N, r.largest_mean_N, breaking) for row in rows)
+    assert r.mean_N < breaking <= r.largest_mean_N  # the peaks are interval means above mean + 1 std

@@ -114,22 +114,14 @@ def _section(sid: str, title: str, body: str) -> str:
 
 def _scenario_section(sc) -> str:
     d, ice, w = sc.domain, sc.ice, sc.water
-    dia = ice.diameter
-    r = ice.region
-    def lim(a, side):
-        v = getattr(r, f"{a}_{side}")
-        return _num(getattr(d, f"{a}_{side}") if v is None else v)
-    region = f"x {lim('x', 'min')} to {lim('x', 'max')}, y {lim('y', 'min')} to {lim('y', 'max')} m"
     rows = [
         ["name", _e(sc.name)],
         ["domain", f"x {_num(d.x_min)} to {_num(d.x_max)} m, y {_num(d.y_min)} to {_num(d.y_max)} m, "
                    f"z {_num(d.z_min)} to {_num(d.z_max)} m; periodic x: {d.periodic_x}, y: {d.periodic_y}; "
                    f"{len(d.walls)} wall(s)"],
-        ["ice concentration", _num(ice.concentration)],
+        ["ice field", _e(ice.field)],
         ["ice thickness", _thickness(ice)],
-        ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
-                          f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
-        ["ice region", region],
+        *(_floe_rows(sc) if ice.field == "floes" else _bonded_rows(sc)),
         ["ice drift", f"{_e([float(v) for v in ice.drift_m_s])} m/s"],
         ["water", (f"density {_num(w.density_kg_m3)} kg/m3, depth {_num(w.depth_m)} m, current "
                    f"{_e([float(v) for v in w.current_m_s])} m/s, wave height {_num(w.waves.height_m)} m"
@@ -159,6 +151,67 @@ def _thickness(ice) -> str:
     lo, hi = ice.thickness_range
     return (f"{_e(ice.thickness_distribution)}: mean {_num(ice.thickness_m)} m, spread "
             f"{_num(ice.thickness_spread_m)} m, {_num(lo)} to {_num(hi)} m")
+
+
+def _region(sc) -> str:
+    """ice.region, its open sides the domain's [m]."""
+    d, r = sc.domain, sc.ice.region
+
+    def lim(a, side):
+        v = getattr(r, f"{a}_{side}")
+        return _num(getattr(d, f"{a}_{side}") if v is None else v)
+    return f"x {lim('x', 'min')} to {lim('x', 'max')}, y {lim('y', 'min')} to {lim('y', 'max')} m"
+
+
+def _floe_rows(sc) -> list[list[str]]:
+    """Broken ice (ice.field = "floes"): the concentration, the floes' diameter distribution and the ice region."""
+    ice, dia = sc.ice, sc.ice.diameter
+    return [["ice concentration", _num(ice.concentration)],
+            ["floe diameter", f"{_e(dia.distribution)}: mean {_num(dia.mean_m)} m, spread {_num(dia.spread_m)} m, "
+                              f"{_num(dia.min_m)} to {_num(dia.max_m)} m"],
+            ["ice region", _region(sc)]]
+
+
+def _bonded_rows(sc) -> list[list[str]]:
+    """Bonded ice: a level sheet's elements, held edges, cracks, channels and region, or bonded floes' concentration,
+    floe size, elements and region; then the material of the bonds."""
+    ice, lev = sc.ice, sc.ice.level
+    elements = [["element diameter", f"{_num(lev.element_diameter_m)} m"], ["lattice", _e(lev.lattice)]]
+    if ice.field == "bonded_floes":
+        return [["ice concentration", _num(ice.concentration)],
+                ["floe size", f"Voronoi cells of seeds about {_num(ice.diameter.mean_m)} m apart"], *elements,
+                ["ice region", _region(sc)], *_material_rows(sc)]
+    cracks = [f"({_num(c.start_m[0])}, {_num(c.start_m[1])}) to ({_num(c.end_m[0])}, {_num(c.end_m[1])}) m"
+              for c in lev.cracks]
+    channels = [f"x {_num(c.x_min)} to {_num(c.x_max)}, y {_num(c.y_min)} to {_num(c.y_max)} m" for c in lev.channels]
+    return [*elements, ["held edges", _e(", ".join(lev.fixed_edges) or "none")],
+            ["cracks", "; ".join(cracks) or "none"], ["channels", "; ".join(channels) or "none"],
+            ["sheet region", _region(sc)], *_material_rows(sc)]
+
+
+def _material_rows(sc) -> list[list[str]]:
+    """The ice material the bonds use (ilss.material.ice_properties) and the bonds' strengths (ilss.bonds.bond_law);
+    with salinity and temperature, the brine volume v_b they give and which values come from it."""
+    from .bonds import bond_law
+    from .material import ice_properties
+
+    mat, bonds = sc.ice.material, sc.ice.bonds
+    p = ice_properties(sc)
+    law = bond_law(p, bonds.friction_angle_deg, bonds.damping_ratio, bonds.breakable)
+    brine = p.brine_volume_ppt is not None
+
+    def origin(given, default: str) -> str:
+        return "given" if given is not None else "from S, T" if brine else default
+
+    material = (f"sigma_f {_num(p.flexural_strength_Pa, 1e6)} MPa ({origin(mat.flexural_strength_Pa, 'default')}), "
+                f"sigma_c {_num(p.compressive_strength_Pa, 1e6)} MPa, E {_num(p.youngs_modulus_Pa, 1e9)} GPa "
+                f"({origin(mat.youngs_modulus_Pa, 'contact.youngs_modulus_Pa')}), nu {_num(p.poisson_ratio)}")
+    strengths = (f"tensile strength {_num(law.tensile_strength_Pa, 1e6)} MPa, cohesion {_num(law.cohesion_Pa, 1e6)} "
+                 f"MPa, friction angle {_num(bonds.friction_angle_deg)} deg"
+                 f"{'' if bonds.breakable else ', unbreakable'}")
+    brine_rows = [["salinity, temperature", f"S {_num(mat.salinity_ppt)} ppt, T {_num(mat.temperature_C)} deg C: "
+                                             f"brine volume v_b {_num(p.brine_volume_ppt)} ppt"]] if brine else []
+    return [*brine_rows, ["ice material", material], ["bonds", strengths]]
 
 
 def _histories_section(ds, names, starts) -> str:
@@ -373,15 +426,30 @@ def _breaking_section(ds, starts) -> str:
     return _section("breaking", "Ice breaking", body)
 
 
-def _formulas_section(ds, sc) -> str:
-    from .empirical.estimates import broken_ice_note, report_estimates
+#: the design-formula table's DEM columns: (header, report_estimates' key)
+_DEM_COLUMNS = (("DEM window mean [kN]", "mean_N"), ("DEM largest interval mean [kN]", "largest_mean_N"),
+                ("DEM mean load at breaking [kN]", "breaking_N"))
+_FORMULAS_NOTE = ("each formula beside the DEM statistics over the steady window (as in the statistics above) that "
+                  "compare with it: a ship's formulas give its mean ice resistance, to compare with the window mean; a "
+                  "structure's breaking or crushing formulas give the peak of the load cycle, which lies between the "
+                  "window mean and the largest interval mean (output.series_interval_s) and, in bonded ice, compares "
+                  "with the mean load at breaking: the mean of the load's peaks above mean + 1 std, at least 0.5 s "
+                  "apart, one per breaking (ilss.analysis.breaking.load_at_breaking; docs/validation.md compares "
+                  "cones by it)")
 
-    rows = [[_e(r.get("structure", "")), _e(r.get("method", "")), _num(r.get("value_N"), 1e3),
-             _num(r.get("dem_N"), 1e3)] for r in report_estimates(ds, sc)]
-    note = broken_ice_note(sc)
+
+def _formulas_section(ds, sc, start_s: float | None) -> str:
+    from .empirical.estimates import broken_ice_note, fallback_window_notes, report_estimates
+
+    rows = report_estimates(ds, sc, start_s)
+    columns = [(h, key) for h, key in _DEM_COLUMNS if any(r[key] is not None for r in rows)]
+    table = [[_e(r["structure"]), _e(r["method"]), _e(r["gives"]), _num(r["value_N"], 1e3),
+              *(_num(r[key], 1e3) for _, key in columns)] for r in rows]
+    notes = [_FORMULAS_NOTE, *fallback_window_notes(rows), broken_ice_note(sc)]
     return _section("formulas", "Design formulas",
-                    _table(["structure", "method", "estimate [kN]", "DEM [kN]"], rows, left=2)
-                    + (f'<p class="note">{_e(note)}</p>' if note else ""))
+                    _table(["structure", "method", "the formula gives", "estimate [kN]", *(h for h, _ in columns)],
+                           table, left=3)
+                    + "".join(f'<p class="note">{_e(n)}</p>' for n in notes if n))
 
 
 def _run_section(ds) -> str:
@@ -412,7 +480,7 @@ def build_report(results, out_html, start_s: float | None = None) -> Path:
         step_peaks = {r.structure: r.peak_N for r in ice_resistance(ds, start_s)} if names else {}
         parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows, step_peaks),
                  _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
-                 _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc),
+                 _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc, start_s),
                  _run_section(ds)]
     finally:
         if opened:
