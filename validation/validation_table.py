@@ -9,12 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from scipy.signal import find_peaks
 
 from ice_placement import FORE_M, depth_along_hull, ice_placement, placement_cells, placement_row
 from level_ice import TRAVEL_M, WINDOW_M
 from ilss.analysis.breaking import IceBreaking, breaking_summary, ice_breaking
-from ilss.analysis.statistics import signal_stats
+from ilss.analysis.statistics import peak_heights, signal_stats
 from ilss.empirical import Estimate, results_estimates
 from ilss.empirical.hull import hull_parameters
 from ilss.loads import ice_resistance, load_direction
@@ -199,12 +198,12 @@ def cone_loads(ds, sc, end_s: float | None = None) -> ConeLoads:
     stats = signal_stats(t, load, start_s=res.start_s, end_s=end)
     dt = float(np.median(np.diff(t)))
     w = (t >= res.start_s) & (t <= end)
-    cycle = find_peaks(load[w], height=stats.mean + stats.std, distance=max(1, int(0.5 / dt)))
+    cycle = peak_heights(t, load, start_s=res.start_s, end_s=end)
     period = 1.0 / stats.peak_frequency_Hz if stats.peak_frequency_Hz > 0 else float("nan")
     drift = float(np.hypot(*(np.array(sc.ice.drift_m_s[:2]))))
     run = max(1, round(SLOW_PEAK_S / dt))
     slow = float(np.convolve(load[w], np.full(run, 1.0 / run), "valid").max())
-    return ConeLoads(res.start_s, end, stats.mean, stats.std, stats.max, dt, slow, cycle[1]["peak_heights"], period,
+    return ConeLoads(res.start_s, end, stats.mean, stats.std, stats.max, dt, slow, cycle, period,
                      drift * period, int(ds.sizes["floe"]), float(ds["diameter"].values.mean()),
                      ice_breaking(ds, 0, start_s=res.start_s, end_s=end), mean_lateral(ds, w),
                      mean_normal_part(ds, e, w))
