@@ -305,6 +305,20 @@ def test_hexagonal_sheet_has_six_bonds_inside_and_cracks_and_channels_cut_it():
     assert x.min() == pytest.approx(0.5 * D, abs=1e-9)
 
 
+def test_a_crack_or_channel_that_misses_the_sheet_is_warned_of():
+    from ilss.scenario import ScenarioWarning
+
+    region = {"x_min": 0, "x_max": 10, "y_min": 0, "y_max": 6}
+    with pytest.warns(ScenarioWarning, match=r"ice.level.cracks\[1\] from \(50, -8\) to \(50, 8\) m cuts no bond"):
+        Simulation(_dry({"region": region, "level": {"element_diameter_m": D, "cracks": [
+            {"start_m": [5, -1], "end_m": [5, 7]}, {"start_m": [50, -8], "end_m": [50, 8]}]}}))
+    with pytest.warns(ScenarioWarning, match=r"ice.concentration: not used by a level sheet"):
+        Simulation(_dry({"region": region, "concentration": 0.5}))
+    with pytest.warns(ScenarioWarning, match=r"ice.level.channels\[0\] .* holds no element"):
+        Simulation(_dry({"region": region, "level": {"element_diameter_m": D, "channels": [
+            {"x_min": 20, "x_max": 30, "y_min": 0, "y_max": 6}]}}))
+
+
 def test_irregular_sheet_does_not_overlap_and_is_well_connected():
     sim = Simulation(_dry({"region": {"x_min": 0, "x_max": 20, "y_min": 0, "y_max": 12},
                            "level": {"element_diameter_m": D, "lattice": "irregular"}}))

@@ -18,13 +18,14 @@ bonded floes counts the cells.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 from scipy.spatial import Delaunay, Voronoi, cKDTree
 from scipy.stats import qmc
 
 from .floes import FloeSet, floating_draft, spatial_order
-from .scenario import Scenario, ScenarioError
+from .scenario import Scenario, ScenarioError, ScenarioWarning
 
 #: irregular arrangement: Delaunay neighbours are bonded when their gap is below this times d
 GAP_FRACTION = 0.2
@@ -185,21 +186,34 @@ def _floe_set(scenario: Scenario, centres, diameters, cells, pairs, rho, fixed) 
 def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
     """The level-ice sheet of the scenario and its area coverage by ice (the cells, or the disks) [-]."""
     lev = scenario.ice.level
+    unused = [f"ice.{key}" for key in ("concentration", "diameter") if key in scenario.ice.model_fields_set]
+    if unused:
+        warnings.warn(f"{' and '.join(unused)}: not used by a level sheet (ice.field = 'level'), which fills "
+                      "ice.region with elements of ice.level.element_diameter_m", ScenarioWarning, stacklevel=3)
     x0, x1, y0, y1 = _region(scenario)
     rng = np.random.default_rng(scenario.seed)
     centres, diameters, cells = _elements(scenario, rng, x0, x1, y0, y1)
     keep = np.ones(len(centres), dtype=bool)
-    for ch in lev.channels:
-        keep &= ~((centres[:, 0] > ch.x_min) & (centres[:, 0] < ch.x_max) & (centres[:, 1] > ch.y_min)
+    for k, ch in enumerate(lev.channels):
+        inside = ((centres[:, 0] > ch.x_min) & (centres[:, 0] < ch.x_max) & (centres[:, 1] > ch.y_min)
                   & (centres[:, 1] < ch.y_max))
+        if not inside.any():
+            warnings.warn(f"ice.level.channels[{k}] (x {ch.x_min:g} to {ch.x_max:g}, y {ch.y_min:g} to {ch.y_max:g} m) "
+                          "holds no element of the sheet: it misses ice.region or is narrower than an element",
+                          ScenarioWarning, stacklevel=3)
+        keep &= ~inside
     centres, diameters, cells = centres[keep], diameters[keep], cells[keep]
     if len(centres) < 2:
         raise ScenarioError(f"ice.level.channels leave {len(centres)} element(s) of the sheet in ice.region: "
                             "a sheet needs at least two")
     pairs, rho = neighbour_bonds(centres, diameters, lev.lattice)
-    for crack in lev.cracks:
+    for k, crack in enumerate(lev.cracks):
         cut = _segments_cross(centres[pairs[:, 0]], centres[pairs[:, 1]], np.array(crack.start_m, float),
                               np.array(crack.end_m, float))
+        if not cut.any():
+            warnings.warn(f"ice.level.cracks[{k}] from ({crack.start_m[0]:g}, {crack.start_m[1]:g}) to "
+                          f"({crack.end_m[0]:g}, {crack.end_m[1]:g}) m cuts no bond: it misses the sheet (ice.region) "
+                          "or an earlier crack or channel already cut there", ScenarioWarning, stacklevel=3)
         pairs, rho = pairs[~cut], rho[~cut]
     d = lev.element_diameter_m
     fixed = np.zeros(len(centres), dtype=bool)
