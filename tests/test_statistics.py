@@ -34,6 +34,8 @@ def test_statistics_of_a_noisy_sine():
     f, _ = spectrum(t, x)
     df = f[1] - f[0]
     assert s.peak_frequency_Hz == pytest.approx(0.7, abs=df)
+    # the resolution is 1 / (Welch segment), the segment a quarter of the record (200 s): 1/50 s
+    assert s.frequency_resolution_Hz == pytest.approx(df) and df == pytest.approx(4 / (t[-1] - t[0] + t[1]), rel=1e-3)
     assert s.peaks == pytest.approx(0.7 * 200.0, rel=0.02)
     assert (s.samples, s.start_s, s.end_s) == (len(t), 0.0, pytest.approx(t[-1]))
 

@@ -253,10 +253,10 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
         step = step_peaks.get(r["structure"], math.nan) if r["quantity"] == "resistance" else math.nan
         out.append([_e(r["structure"]), f"{_e(r['quantity'])} [{unit}]",
                     *(_num(r[c], 1e3) for c in ("mean", "std", "min", "max", "p95", "p99")), _num(step, 1e3),
-                    _num(r["peaks"]), _num(r["peak_frequency_Hz"]),
+                    _num(r["peaks"]), f"{_num(r['peak_frequency_Hz'])} ({_num(r['frequency_resolution_Hz'])})",
                     f"{_num(r['start_s'])} to {_num(r['end_s'])}", _num(r["samples"])])
     header = ["structure", "quantity", "mean", "std", "min", "max", "p95", "p99", "largest in a time step", "peaks",
-              "peak frequency [Hz]", "window [s]", "samples"]
+              "peak frequency (resolution) [Hz]", "window [s]", "samples"]
     note = ('<p class="note">over the steady window, of the time series samples, each the mean load over its '
             "interval (output.series_interval_s), so a negative component's extreme is its min; Fx ... Mz in the "
             "world's axes, surge, sway, roll, pitch (for a heading off x) in the body's, moments about the "
@@ -264,7 +264,9 @@ def _statistics_section(rows, step_peaks: dict[str, float]) -> str:
             "single time step is higher (its column; as in ilss run's table) and includes the contact model's "
             "impact force (docs/physics.md §11.4); peaks: local maxima of the signed signal (of a negative "
             "component, its least negative moments) above mean + 1 std, about 0.5 s apart; "
-            "peak frequency: of the largest Welch spectral density; resistance = the ice load along minus the "
+            "peak frequency: of the largest Welch spectral density, in bins of the resolution given (1 / the Welch "
+            "segment, a quarter of the window: a period longer than that segment cannot be resolved); resistance = "
+            "the ice load along minus the "
             "heading (moving structure) or along the ice drift (fixed structure)</p>")
     return _section("statistics", "Load statistics", _table(header, out, left=2) + note)
 

@@ -34,6 +34,7 @@ class SignalStats:
     p99: float
     peaks: int  # number of peaks: local maxima above mean + 1 std, at least min_separation_s apart
     peak_frequency_Hz: float  # frequency of the largest Welch PSD value above 0 Hz (nan if too short or constant)
+    frequency_resolution_Hz: float  # the spectrum's bin width, 1 / (Welch segment length) (nan without a spectrum)
     samples: int
     start_s: float  # time of the first sample in the window (nan if empty)
     end_s: float  # time of the last sample in the window (nan if empty)
@@ -84,16 +85,17 @@ def signal_stats(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> Signal
     n = len(xw)
     if n == 0:
         nan = float("nan")
-        return SignalStats(nan, nan, nan, nan, nan, nan, 0, nan, 0, nan, nan)
+        return SignalStats(nan, nan, nan, nan, nan, nan, 0, nan, nan, 0, nan, nan)
     mean, std = float(xw.mean()), float(xw.std())
     peaks = len(_peaks(tw, xw, min_separation_s))
     f, psd = _spectrum(tw, xw, None)
     pos = f > 0
     steady = std <= 1e-12 * max(abs(mean), np.finfo(float).tiny)  # a constant signal has no peak frequency
     peak_f = float(f[pos][np.argmax(psd[pos])]) if pos.any() and not steady else float("nan")
+    resolution = float(f[1] - f[0]) if len(f) > 1 else float("nan")
     p95, p99 = np.percentile(xw, [95.0, 99.0])
     return SignalStats(mean, std, float(xw.min()), float(xw.max()), float(p95), float(p99), int(peaks),
-                       peak_f, n, float(tw[0]), float(tw[-1]))
+                       peak_f, resolution, n, float(tw[0]), float(tw[-1]))
 
 
 def peak_heights(t, x, start_s=None, end_s=None, min_separation_s=0.5) -> np.ndarray:
