@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 import xarray as xr
+from shared_cases import run_to_file
 from test_loads import small_ship
 
 from ilss.cli import EXIT_BAD_INPUT, main
@@ -34,7 +35,6 @@ from ilss.hullforms import box, icebreaker_hull
 from ilss.loads import ice_resistance
 from ilss.mesh import write_ilss_hull
 from ilss.scenario import builtin_scenario, parse_scenario, scenario_from_dict
-from ilss.simulation import ResultsReporter, Simulation
 from ilss.structures import build_bodies
 
 REF = 5e-3
@@ -619,11 +619,7 @@ def results(tmp_path_factory):
     data["ice"]["drift_m_s"] = [0.2, 0.0, 0.0]
     data["structures"].append({"name": "pile", "shape": {"kind": "pile", "diameter_m": 1.0, "bottom_z_m": -3.0,
                                                          "top_z_m": 2.0}, "position_m": [12.0, 0.0, 0.0]})
-    path = tmp_path_factory.mktemp("empirical") / "results.nc"
-    with Simulation(scenario_from_dict(data)) as sim:
-        sim.reporters.append(ResultsReporter(sim, path))
-        sim.run()
-    return path
+    return run_to_file(scenario_from_dict(data), tmp_path_factory.mktemp("empirical") / "results.nc")
 
 
 def test_report_estimates_pair_each_formula_with_the_dem_statistic_it_compares_with(results):
@@ -679,11 +675,7 @@ def level_results(tmp_path_factory):
                                                       "cone_height_m": 1.0, "segments": 24}}],
             "time": {"duration_s": 2.0},
             "output": {"frame_interval_s": 0.5, "series_interval_s": 0.05}}
-    path = tmp_path_factory.mktemp("level") / "results.nc"
-    with Simulation(scenario_from_dict(data)) as sim:
-        sim.reporters.append(ResultsReporter(sim, path))
-        sim.run()
-    return path
+    return run_to_file(scenario_from_dict(data), tmp_path_factory.mktemp("level") / "results.nc")
 
 
 def test_a_cone_in_level_ice_is_set_beside_the_mean_load_at_breaking(level_results):
