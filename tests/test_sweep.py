@@ -319,7 +319,8 @@ def test_a_sweep_with_cases_that_are_not_valid_scenarios_is_refused_before_any_r
     assert message.startswith(f"{path}: 4 of 6 cases are not valid scenarios, so none was run")
     for case in ("thickness_m=1.2,seed=1", "thickness_m=1.5,seed=2"):
         assert f"case {case}" in message
-    assert "element_diameter_m must be at least thickness_m" in message and "thickness_m=0.3" not in message
+    assert "element_diameter_m = 0.8 m must be at least thickness_m = 1.2 m" in message
+    assert "thickness_m=0.3" not in message
     assert not (tmp_path / "out").exists()
 
 

@@ -107,7 +107,8 @@ class Domain(_Section):
     def _ordered(self) -> Domain:
         for a in "xyz":
             if getattr(self, f"{a}_max") <= getattr(self, f"{a}_min"):
-                raise ValueError(f"{a}_max must be greater than {a}_min")
+                raise ValueError(f"{a}_max = {getattr(self, f'{a}_max'):g} must be greater than {a}_min = "
+                                 f"{getattr(self, f'{a}_min'):g}")
         return self
 
 
@@ -142,7 +143,7 @@ def _ordered_xy(box):
     for a in "xy":
         lo, hi = getattr(box, f"{a}_min"), getattr(box, f"{a}_max")
         if lo is not None and hi is not None and hi <= lo:
-            raise ValueError(f"{a}_max must be greater than {a}_min")
+            raise ValueError(f"{a}_max = {hi:g} must be greater than {a}_min = {lo:g}")
     return box
 
 
@@ -302,7 +303,8 @@ class Ice(_Section):
     def _size(self) -> Ice:
         thickest = self._checked_thickness_range()[1]
         if self.field != "floes" and self.level.element_diameter_m < self.thickness_m:
-            raise ValueError("level.element_diameter_m must be at least thickness_m (D = h is a sphere)")
+            raise ValueError(f"level.element_diameter_m = {self.level.element_diameter_m:g} m must be at least "
+                             f"thickness_m = {self.thickness_m:g} m (D = h is a sphere)")
         if self.diameter.min_m < thickest:
             raise ValueError(
                 f"thickness_max_m must be at most diameter.min_m = {self.diameter.min_m:g} m (a floe may not be "
