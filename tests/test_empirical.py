@@ -586,6 +586,20 @@ def test_a_water_line_that_misses_the_cone_face_or_the_pile_gets_no_formula():
                                   "at z = -3 m")
 
 
+def test_the_formulas_say_when_the_sheet_has_cracks_or_channels_or_the_ice_is_bonded_floes():
+    from ilss.empirical.estimates import ice_field_note
+
+    level = {"field": "level", "level": {"element_diameter_m": 1.0}}
+    assert ice_field_note(scenario_from_dict({"ice": level})) == ""
+    cut = {**level, "level": {"element_diameter_m": 1.0, "cracks": [{"start_m": [0, -5], "end_m": [0, 5]}],
+                              "channels": [{"x_min": 1, "x_max": 2, "y_min": -5, "y_max": 5}]}}
+    assert ice_field_note(scenario_from_dict({"ice": cut})).startswith(
+        "the formulas are for intact level ice; this sheet has 1 crack(s) and 1 channel(s) (ice.level)")
+    assert "irregular bonded floes at concentration 0.6" in ice_field_note(
+        scenario_from_dict({"ice": {**level, "field": "bonded_floes"}}))
+    assert "broken (floes at concentration 0.6)" in ice_field_note(scenario_from_dict({}))
+
+
 def test_a_formula_that_cannot_run_is_reported_not_raised():
     sc = _scenario([{"name": "steep", "shape": {"kind": "cone", "slope_deg": 80.0}, "friction": 0.5}])
     [s] = scenario_estimates(sc, [None])

@@ -147,16 +147,16 @@ def test_the_smallest_diameter_must_hold_the_thickest_floe():
 
 
 def test_formulas_and_report_take_the_mean_and_show_the_distribution():
-    from ilss.empirical.estimates import broken_ice_note
+    from ilss.empirical.estimates import ice_field_note
     from ilss.material import ice_properties
     from ilss.report import _thickness
 
     sc = _scenario({"thickness_distribution": "lognormal", "thickness_spread_m": 0.15})
     mean, std = thickness_statistics(sc.ice)
     assert ice_properties(sc).thickness_m == mean
-    note = broken_ice_note(sc)
+    note = ice_field_note(sc)
     assert f"mean {mean:.3g} m, std {std:.3g} m" in note and f"h = {mean:.3g} m" in note
     assert _thickness(sc.ice) == "lognormal: mean 0.5 m, spread 0.15 m, 0.125 to 1.1 m"
     fixed = _scenario({})
-    assert _thickness(fixed.ice) == "0.5 m" and "varies" not in broken_ice_note(fixed)
+    assert _thickness(fixed.ice) == "0.5 m" and "varies" not in ice_field_note(fixed)
     assert ice_properties(fixed).thickness_m == 0.5

@@ -441,13 +441,13 @@ _FORMULAS_NOTE = ("each formula beside the DEM statistics over the steady window
 
 
 def _formulas_section(ds, sc, start_s: float | None) -> str:
-    from .empirical.estimates import broken_ice_note, fallback_window_notes, report_estimates
+    from .empirical.estimates import ice_field_note, fallback_window_notes, report_estimates
 
     rows = report_estimates(ds, sc, start_s)
     columns = [(h, key) for h, key in _DEM_COLUMNS if any(r[key] is not None for r in rows)]
     table = [[_e(r["structure"]), _e(r["method"]), _e(r["gives"]), _num(r["value_N"], 1e3),
               *(_num(r[key], 1e3) for _, key in columns)] for r in rows]
-    notes = [_FORMULAS_NOTE, *fallback_window_notes(rows), broken_ice_note(sc)]
+    notes = [_FORMULAS_NOTE, *fallback_window_notes(rows), ice_field_note(sc)]
     return _section("formulas", "Design formulas",
                     _table(["structure", "method", "the formula gives", "estimate [kN]", *(h for h, _ in columns)],
                            table, left=3)

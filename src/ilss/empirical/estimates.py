@@ -293,14 +293,19 @@ def _placed_cone(shape, z_b: float) -> tuple[float, float, float]:
 
 
 # --- the ilss formulas table ---------------------------------------------------------------------------------
-def broken_ice_note(scenario: Scenario) -> str:
-    """Why the formulas do not apply to a field of broken ice, and which thickness they take where the floes'
-    varies ('' for level ice)."""
+def ice_field_note(scenario: Scenario) -> str:
+    """Why the formulas may not apply to the scenario's ice: a field of broken ice (and which thickness they take
+    where the floes' varies), bonded floes, or a level sheet with cracks or channels ('' for an intact sheet)."""
     from ..floes import thickness_statistics
 
     ice = scenario.ice
-    if ice.field != "floes":
-        return ""
+    if ice.field == "level":
+        cut = [f"{len(v)} {k}" for k, v in (("crack(s)", ice.level.cracks), ("channel(s)", ice.level.channels)) if v]
+        return (f"the formulas are for intact level ice; this sheet has {' and '.join(cut)} (ice.level), which the DEM "
+                "breaks along, so its loads may be lower where the structure meets them") if cut else ""
+    if ice.field == "bonded_floes":
+        return ("the formulas are for level ice; this scenario's ice is irregular bonded floes at concentration "
+                f"{ice.concentration:g}, so its DEM loads are expected to be lower")
     note = (f"the formulas are for level ice; this scenario's ice is broken (floes at concentration "
             f"{ice.concentration:g}), so its DEM loads are expected to be lower")
     if not ice.thickness_varies:
@@ -320,7 +325,7 @@ def print_formulas(scenario: Scenario, console, base_dir: Path | None = None) ->
     if not results:
         console.print("the scenario has no structures: no design formula applies")
         return
-    note = broken_ice_note(scenario)
+    note = ice_field_note(scenario)
     if note:
         console.print(f"note: {note}")
     for s in results:
