@@ -3,6 +3,7 @@ configured flexural strength, a floating sheet at rest, the calibration formulas
 
 import math
 import re
+import warnings
 
 import numpy as np
 import pytest
@@ -305,6 +306,22 @@ def test_hexagonal_sheet_has_six_bonds_inside_and_cracks_and_channels_cut_it():
     assert x.min() == pytest.approx(0.5 * D, abs=1e-9)
 
 
+@pytest.mark.parametrize("x_max", [10.0, 10.4, 10.85])
+def test_a_held_side_holds_an_element_of_every_row(x_max):
+    """The rows' stagger (d/2) left every other row without a held element at x_max = 10.4 and 10.85 m."""
+    from ilss.icesheet import held_edges, hexagonal_centres
+    from ilss.scenario import LevelIce
+
+    centres = hexagonal_centres(0.0, x_max, 0.0, 6.0, D)
+    for side in ("x_min", "x_max"):
+        held = held_edges(centres, np.full(len(centres), D), LevelIce(element_diameter_m=D, fixed_edges=[side]),
+                          (0.0, x_max, 0.0, 6.0))
+        rows = np.unique(np.round(centres[:, 1], 9))
+        assert all(held[np.isclose(centres[:, 1], y)].sum() >= 1 for y in rows), side
+        x = centres[held, 0]
+        assert np.all(x < 1.75 * D) if side == "x_min" else np.all(x > x_max - 1.75 * D)  # only at that side
+
+
 def test_a_crack_or_channel_that_misses_the_sheet_is_warned_of():
     from ilss.scenario import ScenarioWarning
 
@@ -314,6 +331,9 @@ def test_a_crack_or_channel_that_misses_the_sheet_is_warned_of():
             {"start_m": [5, -1], "end_m": [5, 7]}, {"start_m": [50, -8], "end_m": [50, 8]}]}}))
     with pytest.warns(ScenarioWarning, match=r"ice.concentration: not used by a level sheet"):
         Simulation(_dry({"region": region, "concentration": 0.5}))
+    with warnings.catch_warnings():  # a scenario written out with every key (a sweep's case, a results file's)
+        warnings.simplefilter("error", ScenarioWarning)
+        Simulation(scenario_from_dict(_dry({"region": region}).model_dump(exclude_none=True)))
     with pytest.warns(ScenarioWarning, match=r"ice.level.channels\[0\] .* holds no element"):
         Simulation(_dry({"region": region, "level": {"element_diameter_m": D, "channels": [
             {"x_min": 20, "x_max": 30, "y_min": 0, "y_max": 6}]}}))

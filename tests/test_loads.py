@@ -84,14 +84,15 @@ def test_ship_run_writes_loads_to_the_results_file_and_csv(tmp_path):
 
 
 def test_a_run_that_ends_between_samples_and_frames_writes_its_end_state(tmp_path):
-    """3.02 s with samples every 0.05 s and frames every 1 s: a last sample (the mean over the steps after 3.0 s)
-    and a last frame at 3.02 s; the interval means times their intervals then sum to the ship's impulse."""
+    """3.03 s with samples every 0.05 s and frames every 1 s: a last sample (the mean over the steps after 3.0 s)
+    and a last frame at 3.03 s; the interval means times their intervals then sum to the ship's impulse. Ending at
+    3.01 s, less than half an interval after a sample, gives the last frame but no last sample."""
     path = tmp_path / "results.nc"
-    with Simulation(scenario_from_dict(small_ship(duration=3.02))) as sim:
+    with Simulation(scenario_from_dict(small_ship(duration=3.03))) as sim:
         sim.reporters.append(ResultsReporter(sim, path))
         sim.run()
     end, impulse = sim.time, sim.structures.impulse[0].copy()
-    assert end == pytest.approx(3.02, abs=sim.dt)
+    assert end == pytest.approx(3.03, abs=sim.dt)
     ds = xr.open_dataset(path)
     assert ds["frame_time"].values[-2:] == pytest.approx([3.0, end])
     assert ds["time"].values[-3:] == pytest.approx([2.95, 3.0, end])
@@ -101,6 +102,25 @@ def test_a_run_that_ends_between_samples_and_frames_writes_its_end_state(tmp_pat
     assert (force[1:] * np.diff(t)[:, None]).sum(axis=0) == pytest.approx(impulse, rel=1e-9, abs=1e-6)
     csv = (tmp_path / "loads_ship.csv").read_text().splitlines()
     assert float(csv[-1].split(",")[0]) == pytest.approx(end)
+    short = tmp_path / "short.nc"
+    with Simulation(scenario_from_dict(small_ship(duration=3.01))) as sim:
+        sim.reporters.append(ResultsReporter(sim, short))
+        sim.run()
+    ds = xr.open_dataset(short)
+    assert ds["time"].values[-1] == pytest.approx(3.0) and ds["frame_time"].values[-1] == pytest.approx(sim.time)
+
+
+def test_a_second_close_after_a_stopped_run_changes_nothing(tmp_path):
+    path = tmp_path / "results.nc"
+    sim = Simulation(scenario_from_dict(small_ship(duration=1.0)))
+    rep = ResultsReporter(sim, path)
+    sim.reporters.append(rep)
+    sim.run(0.2)
+    sim.step(3)
+    sim.close("unstable: made up")
+    sim.close()  # as a with block's exit after the error was caught
+    ds = xr.open_dataset(path)
+    assert ds.attrs["status"] == "unstable: made up" and ds["time"].values[-1] == pytest.approx(0.2)
 
 
 def test_a_fixed_structure_reports_its_load_along_the_ice_velocity_not_drift_plus_current():

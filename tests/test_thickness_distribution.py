@@ -156,7 +156,8 @@ def test_formulas_and_report_take_the_mean_and_show_the_distribution():
     assert ice_properties(sc).thickness_m == mean
     note = ice_field_note(sc)
     assert f"mean {mean:.3g} m, std {std:.3g} m" in note and f"h = {mean:.3g} m" in note
-    assert _thickness(sc.ice) == "lognormal: mean 0.5 m, spread 0.15 m, 0.125 to 1.1 m"
+    assert _thickness(sc.ice) == (f"lognormal (thickness_m 0.5 m, spread 0.15 m) within 0.125 to 1.1 m: mean "
+                                  f"{mean:.4g} m, std {std:.4g} m")  # the mean the formulas take
     fixed = _scenario({})
     assert _thickness(fixed.ice) == "0.5 m" and "varies" not in ice_field_note(fixed)
     assert ice_properties(fixed).thickness_m == 0.5

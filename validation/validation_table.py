@@ -17,6 +17,7 @@ from ilss.analysis.statistics import peak_heights, signal_stats
 from ilss.empirical import Estimate, results_estimates
 from ilss.empirical.hull import hull_parameters
 from ilss.loads import ice_resistance, load_direction
+from ilss.results import median_interval
 from ilss.scenario import parse_scenario
 from ilss.structures import shape_mesh
 from ride_up import formulas_at, ride_up_heights
@@ -196,7 +197,7 @@ def cone_loads(ds, sc, end_s: float | None = None) -> ConeLoads:
     end = res.end_s if end_s is None else min(end_s, res.end_s)
     load = ds["structure_force"].values[:, 0] @ e
     stats = signal_stats(t, load, start_s=res.start_s, end_s=end)
-    dt = float(np.median(np.diff(t)))
+    dt = median_interval(t, np.nan)
     w = (t >= res.start_s) & (t <= end)
     cycle = peak_heights(t, load, start_s=res.start_s, end_s=end)
     period = 1.0 / stats.peak_frequency_Hz if stats.peak_frequency_Hz > 0 else float("nan")

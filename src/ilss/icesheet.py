@@ -183,10 +183,31 @@ def _floe_set(scenario: Scenario, centres, diameters, cells, pairs, rho, fixed) 
     return floes
 
 
+def held_edges(centres: np.ndarray, diameters: np.ndarray, lev, box) -> np.ndarray:
+    """Which elements ice.level.fixed_edges holds: those within D/2 + 3/4 d of a held side of box = (x0, x1, y0, y1)
+    [m]; on the hexagonal lattice also each row's outermost element towards a held x side within D/2 + 5/4 d, as a
+    row's stagger (d/2) can leave its last element farther from the side than the next row's."""
+    d = lev.element_diameter_m
+    fixed = np.zeros(len(centres), dtype=bool)
+    rows = np.round(centres[:, 1] / d, 6)
+    for side in lev.fixed_edges:
+        axis = 0 if side[0] == "x" else 1
+        bound = dict(zip(("x_min", "x_max", "y_min", "y_max"), box))[side]
+        gap = np.abs(centres[:, axis] - bound) - 0.5 * diameters
+        fixed |= gap < 0.75 * d
+        if axis == 0 and lev.lattice == "hexagonal":
+            order = np.lexsort((centres[:, 0] * (1 if side == "x_min" else -1), rows))
+            outermost = order[np.unique(rows[order], return_index=True)[1]]
+            fixed[outermost[gap[outermost] < 1.25 * d]] = True
+    return fixed
+
+
 def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
     """The level-ice sheet of the scenario and its area coverage by ice (the cells, or the disks) [-]."""
     lev = scenario.ice.level
-    unused = [f"ice.{key}" for key in ("concentration", "diameter") if key in scenario.ice.model_fields_set]
+    ice, defaults = scenario.ice, type(scenario.ice)()
+    # not what was set (a sweep's cases and a results file's scenario carry every key), but what differs
+    unused = [f"ice.{key}" for key in ("concentration", "diameter") if getattr(ice, key) != getattr(defaults, key)]
     if unused:
         warnings.warn(f"{' and '.join(unused)}: not used by a level sheet (ice.field = 'level'), which fills "
                       "ice.region with elements of ice.level.element_diameter_m", ScenarioWarning, stacklevel=3)
@@ -215,12 +236,7 @@ def level_ice(scenario: Scenario) -> tuple[FloeSet, float]:
                           f"({crack.end_m[0]:g}, {crack.end_m[1]:g}) m cuts no bond: it misses the sheet (ice.region) "
                           "or an earlier crack or channel already cut there", ScenarioWarning, stacklevel=3)
         pairs, rho = pairs[~cut], rho[~cut]
-    d = lev.element_diameter_m
-    fixed = np.zeros(len(centres), dtype=bool)
-    for side in lev.fixed_edges:
-        axis = 0 if side[0] == "x" else 1
-        bound = {"x_min": x0, "x_max": x1, "y_min": y0, "y_max": y1}[side]
-        fixed |= np.abs(centres[:, axis] - bound) < 0.5 * diameters + 0.75 * d
+    fixed = held_edges(centres, diameters, lev, (x0, x1, y0, y1))
     coverage = float(np.sum(_ice_area(scenario, diameters, cells)) / ((x1 - x0) * (y1 - y0)))
     return _floe_set(scenario, centres, diameters, cells, pairs, rho, fixed), coverage
 

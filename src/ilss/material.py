@@ -79,18 +79,27 @@ def ice_properties(scenario: Scenario) -> IceProperties:
         E = youngs_modulus_from_brine(vb) if vb is not None else scenario.contact.youngs_modulus_Pa
     props = IceProperties(float(sigma_f), float(mat.compressive_strength_Pa), float(E), float(mat.poisson_ratio),
                           float(ice.density_kg_m3), float(thickness_statistics(ice)[0]), vb)
-    for note in implausible(props):
-        warnings.warn(note, ScenarioWarning, stacklevel=2)
+    for note in implausible(props, scenario):
+        warnings.warn(note, ScenarioWarning, stacklevel=1)  # attributed here: each note once, whoever asks
     return props
 
 
-def implausible(props: IceProperties) -> list[str]:
-    """A note for each strength or modulus outside the range ice has (PLAUSIBLE): given in MPa or GPa for Pa?"""
+def implausible(props: IceProperties, scenario: Scenario) -> list[str]:
+    """A note for each strength or modulus outside the range ice has (PLAUSIBLE), named by where it comes from: a
+    key given (in MPa or GPa for Pa?), the salinity and temperature, or contact.youngs_modulus_Pa."""
+    mat = scenario.ice.material
+    brine = (f"from salinity_ppt = {mat.salinity_ppt:g} and temperature_C = {mat.temperature_C:g}"
+             if props.brine_volume_ppt is not None else "")
     notes = []
     for key, low, high, typical in PLAUSIBLE:
         value = getattr(props, key)
-        if not low <= value <= high:
-            notes.append(f"ice.material.{key} = {value:g} Pa is {'far below' if value < low else 'far above'} what "
-                         f"ice has ({typical} Pa): is it in Pa? (Young's modulus without a value of its own is "
-                         "contact.youngs_modulus_Pa)")
+        if low <= value <= high:
+            continue
+        given = key == "compressive_strength_Pa" or getattr(mat, key) is not None
+        source = (f"ice.material.{key} = {value:g} Pa" if given else
+                  f"ice.material.{key}, {value:g} Pa {brine}," if brine else
+                  f"contact.youngs_modulus_Pa = {value:g} Pa, the sheet's modulus where "
+                  f"ice.material.{key} is not given,")
+        notes.append(f"{source} is {'far below' if value < low else 'far above'} what ice has ({typical} Pa)"
+                     + (": is it in Pa?" if given or not brine else ""))
     return notes

@@ -146,11 +146,15 @@ def _scenario_section(sc) -> str:
 
 def _thickness(ice) -> str:
     """The report's ice thickness: 'h m', or the floes' distribution like the diameter's (mean, spread, range)."""
+    from .floes import thickness_statistics
+
     if not ice.thickness_varies:
         return f"{_num(ice.thickness_m)} m"
     lo, hi = ice.thickness_range
-    return (f"{_e(ice.thickness_distribution)}: mean {_num(ice.thickness_m)} m, spread "
-            f"{_num(ice.thickness_spread_m)} m, {_num(lo)} to {_num(hi)} m")
+    mean, std = thickness_statistics(ice)
+    return (f"{_e(ice.thickness_distribution)} (thickness_m {_num(ice.thickness_m)} m, spread "
+            f"{_num(ice.thickness_spread_m)} m) within {_num(lo)} to {_num(hi)} m: mean {_num(mean)} m, std "
+            f"{_num(std)} m")
 
 
 def _region(sc) -> str:

@@ -351,6 +351,11 @@ class ResultsFile:
         else:
             f.flush()
 
+    @property
+    def is_open(self) -> bool:
+        """Whether the file is still open for writing."""
+        return self._f is not None
+
     def close(self, status: str = "complete") -> None:
         """Record the run's status and close the file (everything written stays)."""
         if self._f is None:

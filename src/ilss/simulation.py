@@ -600,7 +600,8 @@ class Simulation:
             advice = (f"try time.dt_s = {ts.contact_duration / 50:.3g} (t_c/50), a lower contact stiffness or lower "
                       "speeds")
             held = self.mobile[:, 0] == 0.0
-            if worst > g.max_overlap_fraction and self.structures.n and np.any(self.structure_force[held] != 0.0):
+            if (self.structures.n and float(self.structure_stats[:, 1].max()) > g.max_overlap_fraction
+                    and np.any(self.structure_force[held] != 0.0)):  # the worst overlap is at a structure
                 advice = ("held floes (ice.level.fixed_edges) press on a structure: they keep their velocity whatever "
                           "the load, so no time step stops the overlap; hold edges that do not run into a structure")
             raise SimulationUnstable(
@@ -703,9 +704,9 @@ def _restore_signals(previous: dict) -> None:
 
 
 class ResultsReporter:
-    """Writes frames and time-series samples into the results file at the scenario's intervals, and a last
-    frame and sample (the mean over the steps since the one before) at the end of a complete run that does not
-    end on one."""
+    """Writes frames and time-series samples into the results file at the scenario's intervals, and at the end of
+    a complete run that does not end on one a last frame, and a last sample (the mean over the steps since the one
+    before) where at least half an interval is left (a shorter one would weigh in the statistics as a whole one)."""
 
     def __init__(self, sim: Simulation, path, frame_interval_s=None, series_interval_s=None,
                  resume: dict | None = None) -> None:
@@ -723,8 +724,11 @@ class ResultsReporter:
         self.csv = [LoadsCsv(Path(path).parent / f"loads_{b.name}.csv", at) for b, at in
                     zip(sim.structures.bodies, offsets)]
         self.sim = sim
-        # the steps of the last sample and frame written (a resume starts from one written)
-        self._sample_step = self._frame_step = None if resume is None else sim.step_count
+        # the steps of the last sample and frame written (a resume starts from the checkpoint's step, a sample step
+        # unless the checkpoint was written on an interrupt)
+        step = sim.step_count
+        self._sample_step = step if resume is not None and step % self.series_every == 0 else None
+        self._frame_step = step if resume is not None and step % self.frame_every == 0 else None
 
     def outputs(self) -> dict:
         """What has been written so far (for a checkpoint)."""
@@ -749,12 +753,15 @@ class ResultsReporter:
         self._frame_step = sim.step_count
 
     def close(self, status: str) -> None:
-        """Close the files with the run's status; a complete run's end state is written first if it is not."""
-        if status == "complete":
-            if self._sample_step != self.sim.step_count:
-                self._write_sample(self.sim)
-            if self._frame_step != self.sim.step_count:
-                self._write_frame(self.sim)
+        """Close the files with the run's status; a complete run's end state is written first if it is not (once:
+        a second close does nothing)."""
+        sim = self.sim
+        if status == "complete" and self.file.is_open:
+            left = sim.step_count - (self._sample_step if self._sample_step is not None else -1)
+            if self._sample_step != sim.step_count and 2 * left >= self.series_every:
+                self._write_sample(sim)
+            if self._frame_step != sim.step_count:
+                self._write_frame(sim)
         self.file.close(status)
         for csv in self.csv:
             csv.close()

@@ -76,6 +76,14 @@ class Body:
         """Unit vector of the body x axis (the heading) in the world [-]."""
         return heading_vector(self.heading_deg)
 
+    def travel(self, t: float) -> float | None:
+        """Distance along the heading travelled by time t [m] for a prescribed motion (0 fixed, u t constant, the
+        speed table's integral); None for a self-propelled ship, whose speed is not known beforehand."""
+        m = self.motion
+        if m.kind == "self_propelled":
+            return None
+        return m.speed_m_s * t if m.kind == "constant" else table_distance(m, 0.0, t) if m.kind == "series" else 0.0
+
     @property
     def start_speed(self) -> float:
         """Speed along the heading at t = 0 [m/s] (a self-propelled ship's initial speed)."""
@@ -213,7 +221,7 @@ def leaves_domain(body: Body, scenario: Scenario, samples: int = 200) -> str | N
     duration = scenario.time.duration_s
 
     def past(t: float, a: int) -> tuple[bool, bool]:
-        shift = (m.speed_m_s * t if m.kind == "constant" else table_distance(m, 0.0, t)) * body.direction[a]
+        shift = body.travel(t) * body.direction[a]
         axis = "xy"[a]
         return lo[a] + shift < getattr(d, f"{axis}_min"), hi[a] + shift > getattr(d, f"{axis}_max")
 
@@ -415,28 +423,27 @@ class StructureSet(MeshSet):
 
 
 def held_floes_reaching_structures(floes: FloeSet, bodies: list[Body], duration_s: float) -> list[str]:
-    """A note for each structure that held floes (ice.level.fixed_edges: driven at their start velocity whatever the
-    load) reach within duration_s, moving straight at their velocity relative to the body's start velocity: their
-    positions x + (v - v_b) t at steps of at most a quarter of the smallest floe diameter touch the mesh."""
+    """A note for each structure of prescribed motion (fixed, constant, a speed table) that held floes
+    (ice.level.fixed_edges: driven at their start velocity whatever the load) reach within duration_s: their
+    positions x + v t - s_b(t) e_b, s_b the body's travel along its heading e_b (Body.travel), at steps of at most a
+    quarter of the smallest floe diameter of relative travel, touch its mesh. A self-propelled ship, whose speed is
+    not known beforehand (it slows against them), is not checked."""
     held = np.flatnonzero(floes.fixed_mask)
     if not len(held) or not bodies:
         return []
     sub = floes.subset(held)
-    reach = sub.R + sub.r
-    step = 0.5 * float(reach.min())
-    nrm = np.zeros((sub.n, 3))
-    integrate.update_normals(sub.q / np.linalg.norm(sub.q, axis=1)[:, None], nrm)
+    step = 0.5 * float((sub.R + sub.r).min())
+    drift = float(np.linalg.norm(sub.v, axis=1).max())
+    nrm = floe_normals(sub)
     notes = []
-    for body in bodies:
-        meshes = MeshSet([body], 0.0, float(reach.max()))
-        v_rel = sub.v - body.start_speed * body.direction
-        travel = float(np.linalg.norm(v_rel, axis=1).max()) * duration_s
-        for t in np.linspace(0.0, duration_s, max(2, int(math.ceil(travel / step)) + 1)):
-            x = sub.x + v_rel * t
-            ids, start, tri = meshes.candidates(x, reach)
-            gaps = kstructure.min_gaps(ids, start, tri, meshes.tri0, x, nrm, sub.R)
-            if np.any(gaps <= sub.r[ids]):
-                v = sub.v[ids[np.argmin(gaps - sub.r[ids])]]
+    for body in (b for b in bodies if b.travel(0.0) is not None):
+        meshes = MeshSet([body], 0.0, float((sub.R + sub.r).max()))
+        fastest = max((abs(v) for v in body.motion.speeds_m_s), default=abs(body.motion.speed_m_s))
+        count = max(2, int(math.ceil((drift + fastest) * duration_s / step)) + 1)
+        for t in np.linspace(0.0, duration_s, count):
+            touching = touching_structures(meshes, sub.x + sub.v * t - body.travel(t) * body.direction, sub, nrm)
+            if len(touching):
+                v = sub.v[touching[0]]
                 notes.append(f"held floes (ice.level.fixed_edges), driven at ({v[0]:g}, {v[1]:g}, {v[2]:g}) m/s "
                              f"whatever the load, reach structure '{body.name}' at t = {t:.3g} s: no time step "
                              "keeps them out of it, so the run will stop as unstable; hold the edges that do not "
@@ -446,16 +453,27 @@ def held_floes_reaching_structures(floes: FloeSet, bodies: list[Body], duration_
     return notes
 
 
-def clear_of_structures(floes: FloeSet, bodies: list[Body], clearance: float = 0.0) -> tuple[FloeSet, int]:
-    """The floes that neither touch a structure (gap > r + clearance) nor lie inside one; and how many went."""
-    reach = floes.R + floes.r + clearance
-    meshes = MeshSet(bodies, 0.0, float(reach.max()))
+def floe_normals(floes: FloeSet) -> np.ndarray:
+    """The unit disk normals (n, 3) of floes' orientations [-]."""
     nrm = np.zeros((floes.n, 3))
     integrate.update_normals(floes.q / np.linalg.norm(floes.q, axis=1)[:, None], nrm)
-    ids, start, tri = meshes.candidates(floes.x, reach)
-    gaps = kstructure.min_gaps(ids, start, tri, meshes.tri0, floes.x, nrm, floes.R)
+    return nrm
+
+
+def touching_structures(meshes: MeshSet, x: np.ndarray, floes: FloeSet, nrm: np.ndarray,
+                        clearance: float = 0.0) -> np.ndarray:
+    """The floes (of floes, centres x [m], disk normals nrm) that touch a mesh of meshes: gap <= r + clearance (the
+    meshes' grids must reach R + r + clearance)."""
+    ids, start, tri = meshes.candidates(x, floes.R + floes.r + clearance)
+    gaps = kstructure.min_gaps(ids, start, tri, meshes.tri0, x, nrm, floes.R)
+    return ids[gaps <= floes.r[ids] + clearance]
+
+
+def clear_of_structures(floes: FloeSet, bodies: list[Body], clearance: float = 0.0) -> tuple[FloeSet, int]:
+    """The floes that neither touch a structure (gap > r + clearance) nor lie inside one; and how many went."""
+    meshes = MeshSet(bodies, 0.0, float((floes.R + floes.r + clearance).max()))
     keep = np.ones(floes.n, dtype=bool)
-    keep[ids[gaps <= floes.r[ids] + clearance]] = False
+    keep[touching_structures(meshes, floes.x, floes, floe_normals(floes), clearance)] = False
     for body in bodies:
         placed = body.placed()
         lo, hi = placed.bounds

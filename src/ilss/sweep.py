@@ -240,15 +240,15 @@ SHOWN_INVALID = 5
 def _check_cases(sweep: Sweep) -> None:
     """Refuse a sweep with a case that is not a valid scenario (a value that clashes with the base or with another
     parameter's, e.g. a thickness above the element size), naming the cases and why, before any case runs."""
-    bad = []
-    for case in cases(sweep):
+    bad, every = [], cases(sweep)
+    for case in every:
         try:
             scenario_from_dict(case["scenario"], f"case {case['name']}")
         except ScenarioError as err:
             bad.append(str(err))
     if bad:
         more = f"; and {len(bad) - SHOWN_INVALID} more" if len(bad) > SHOWN_INVALID else ""
-        raise ScenarioError(f"{sweep.path}: {len(bad)} of {len(cases(sweep))} cases are not valid scenarios, so "
+        raise ScenarioError(f"{sweep.path}: {len(bad)} of {len(every)} cases are not valid scenarios, so "
                             f"none was run: {'; '.join(bad[:SHOWN_INVALID])}{more}")
 
 

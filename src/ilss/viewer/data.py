@@ -87,6 +87,9 @@ class FrameSource(Protocol):
         """Ice pressure (b - a, P) [Pa] on every panel at samples a..b-1 (only sources of animations that have
         pressure_times): the panels of structure 0, then 1, ..., each in its triangles' order."""
 
+    def structure_offset(self, k: int) -> np.ndarray:
+        """The structures' translation (S, 3) [m] since frame 0 at frame k, without reading the floes."""
+
 
 @dataclass
 class _Memory:
@@ -115,6 +118,9 @@ class _Memory:
 
     def pressure_rows(self, a: int, b: int) -> np.ndarray:
         return self.pressure[a:b]
+
+    def structure_offset(self, k: int) -> np.ndarray:
+        return self.offsets[k]
 
 
 @dataclass(eq=False)
@@ -231,11 +237,14 @@ class Animation:
             return False
         grown = new.n_frames > self.n_frames or _samples(new) > _samples(self)
         if grown:
-            old, peak, marks = self.source, self._peak, self._peak_marks
+            old, peak, marks, times = self.source, self._peak, self._peak_marks, self.pressure_times
             for name in self.__dataclass_fields__:
                 setattr(self, name, getattr(new, name))
             self._ranges = {}
-            self._peak, self._peak_marks = peak, marks  # the samples they were taken over do not change
+            same = (times is not None and self.pressure_times is not None and len(self.pressure_times) >= len(times)
+                    and np.array_equal(self.pressure_times[:len(times)], times))
+            if same:  # the samples they were taken over are still there, unchanged (not a file written anew)
+                self._peak, self._peak_marks = peak, marks
             old.close()
         else:
             new.close()
@@ -278,7 +287,7 @@ class Animation:
         """The structures whose offset at the last frame differs from the first's (those that move)."""
         if self.n_frames < 2 or not self.structures:
             return []
-        travel = np.abs(self.frame(-1).structure_offset - self.frame(0).structure_offset).max(axis=1)
+        travel = np.abs(self.source.structure_offset(self.n_frames - 1) - self.source.structure_offset(0)).max(axis=1)
         return [int(b) for b in np.flatnonzero(travel > 1e-9)]
 
     @property

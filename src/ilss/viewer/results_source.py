@@ -52,6 +52,11 @@ class ResultsSource:
     def read(self, k: int) -> Frame:
         return self._with_file(lambda f: self._read(f, k))
 
+    def structure_offset(self, k: int) -> np.ndarray:
+        if not self.n_structures:
+            return np.zeros((0, 3))
+        return self._with_file(lambda f: f["structure_position"][k] - self.origin0)
+
     def _read(self, f: h5py.File, k: int) -> Frame:
         offset = (f["structure_position"][k] - self.origin0 if self.n_structures else np.zeros((0, 3)))
         pos = f["position"][k]

@@ -32,6 +32,9 @@ class ThreeDASource:
         return Frame(time=float(fr.time_s if fr.time_s is not None else fr.step), position=fr.x, quaternion=fr.q,
                      velocity=fr.v, force=None, cluster=None, structure_offset=np.zeros((0, 3)), ids=ids)
 
+    def structure_offset(self, k: int) -> np.ndarray:
+        return np.zeros((0, 3))  # a 3DA file has no structures
+
     def reload(self) -> Animation | None:
         return open_3da(self.path) if _stamp(self.path) != self.stamp else None
 
