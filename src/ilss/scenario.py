@@ -478,7 +478,8 @@ class Output(_Section):
     frame_interval_s: float = Field(1.0, gt=0, description="Interval between 3D frames [s]; a complete run also "
                                     "writes its end state as a last frame.")
     series_interval_s: float = Field(0.1, gt=0, description="Interval between time-series samples [s]; a complete "
-                                     "run that does not end on one writes a last, shorter, interval.")
+                                     "run that does not end on one writes a last, shorter, interval where at least "
+                                     "half of one is left.")
     checkpoint_wall_s: float = Field(
         300.0, ge=0, description="Write a checkpoint (for --resume) every this many seconds of wall-clock time; "
         "0: only when the run is interrupted.")
