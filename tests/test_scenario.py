@@ -30,6 +30,18 @@ def test_unknown_key_names_line_and_allowed(tmp_path):
     assert f"{f}, line 3" in msg and "ice.concentraton" in msg and "concentration" in msg
 
 
+@pytest.mark.parametrize("toml, hint", [
+    ("[ice]\nthicknes_m = 0.4\n", "unknown key (did you mean 'thickness_m'?)"),  # a typo
+    ("[ice]\nthickness = 0.4\n", "unknown key (did you mean 'thickness_m'?)"),  # the unit left off
+    ('[ice]\nfield = "level"\nelement_diameter_m = 1.0\n', "unknown key (a key of that name is in [ice.level])"),
+    ("[ice]\nsalinity_ppt = 5.0\n", "unknown key (a key of that name is in [ice.material])"),
+])
+def test_an_unknown_key_gets_the_key_it_probably_is(hint, toml):
+    with pytest.raises(ScenarioError) as err:
+        parse_scenario(toml, "s.toml")
+    assert hint + "; allowed keys here: " in str(err.value)
+
+
 def test_out_of_range_value_names_key_value_and_limit():
     with pytest.raises(ScenarioError) as err:
         parse_scenario("[ice]\nconcentration = 1.2\n", "x.toml")

@@ -9,6 +9,7 @@ value and what is allowed.
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 import tomllib
@@ -822,7 +823,9 @@ def _format_errors(err: ValidationError, source: str, text: str | None) -> str:
         key = ".".join(str(p) for p in loc) or "(top level)"
         first = errs[0]
         if first["type"] == "extra_forbidden":
-            msg = f"unknown key; allowed keys here: {', '.join(_allowed_keys(tuple(first['loc'][:-1])))}"
+            here = tuple(first["loc"][:-1])
+            msg = (f"unknown key{_suggestion(here, str(loc[-1]))}; allowed keys here: "
+                   f"{', '.join(_allowed_keys(here))}")
         elif first["type"] == "union_tag_not_found":
             kinds = [m.model_fields["kind"].default for m in _models_at(tuple(first["loc"]))
                      if "kind" in m.model_fields]
@@ -875,6 +878,29 @@ def _models_at(loc: tuple) -> list[type[BaseModel]]:
 
 def _allowed_keys(loc: tuple) -> list[str]:
     return sorted({k for m in _models_at(loc) for k in m.model_fields})
+
+
+def _suggestion(loc: tuple, key: str) -> str:
+    """' (did you mean ...?)' for an unknown key at table loc: the key here it lacks a unit suffix of (slope for
+    slope_deg) or is a typo of, else the tables where a key of that name lives (element_diameter_m under [ice]
+    belongs to [ice.level]); '' when there is none."""
+    allowed = _allowed_keys(loc)
+    close = sorted((k for k in allowed if k.startswith(key + "_")), key=len) or difflib.get_close_matches(
+        key, allowed, n=1, cutoff=0.75)
+    if close:
+        return f" (did you mean '{close[0]}'?)"
+    homes = sorted(_tables_with(key, Scenario))
+    return f" (a key of that name is in {', '.join(f'[{h}]' for h in homes)})" if homes else ""
+
+
+def _tables_with(key: str, model: type[BaseModel], prefix: str = "", depth: int = 0) -> set[str]:
+    """The dotted names of the tables (below model, a table named prefix) that have a field named key."""
+    found = {prefix or "(top level)"} if key in model.model_fields else set()
+    if depth < 4:
+        for name, f in model.model_fields.items():
+            for sub in _models(f.annotation):
+                found |= _tables_with(key, sub, f"{prefix}.{name}" if prefix else name, depth + 1)
+    return found
 
 
 def scenario_from_dict(data: dict, source: str = "<scenario>", text: str | None = None) -> Scenario:
