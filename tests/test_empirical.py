@@ -692,6 +692,19 @@ def level_results(tmp_path_factory):
     return run_to_file(scenario_from_dict(data), tmp_path_factory.mktemp("level") / "results.nc")
 
 
+def test_a_cones_breaking_length_and_period_beside_their_published_ranges(level_results):
+    """0.3 m ice at 0.5 m/s: 3-10 h = 0.9-3.0 m, K h/v = 2.4-4.2 s (docs/formulas.md §3.4's worked numbers)."""
+    from ilss.analysis.breaking import ice_breaking
+    from ilss.empirical import cone_breaking_ranges
+    from ilss.report import _cone_ranges
+
+    assert cone_breaking_ranges(0.3, 0.5) == (pytest.approx((0.9, 3.0)), pytest.approx((2.4, 4.2)))
+    assert all(math.isnan(t) for t in cone_breaking_ranges(0.3, 0.0)[1])
+    with xr.open_dataset(level_results, engine="h5netcdf") as ds:
+        text = _cone_ranges(ds, ice_breaking(ds, 0, start_s=0.5))
+    assert "against 3-10 h = 0.9-3 m (ISO 19906)" in text and "against K h/v = 2.4-4.2 s with K = 4-7" in text
+
+
 def test_a_cone_in_level_ice_is_set_beside_the_mean_load_at_breaking(level_results):
     from ilss.analysis.breaking import load_at_breaking
 

@@ -14,7 +14,8 @@ from ice_placement import FORE_M, depth_along_hull, ice_placement, placement_cel
 from level_ice import TRAVEL_M, WINDOW_M
 from ilss.analysis.breaking import IceBreaking, breaking_summary, ice_breaking
 from ilss.analysis.statistics import peak_heights, signal_stats
-from ilss.empirical import Estimate, results_estimates
+from ilss.empirical import Estimate, cone_breaking_ranges, results_estimates
+from ilss.empirical.cones import BREAKING_LENGTH_H, PERIOD_K
 from ilss.empirical.hull import hull_parameters
 from ilss.loads import ice_resistance, load_direction
 from ilss.results import median_interval
@@ -218,21 +219,13 @@ def piece_cell(b: IceBreaking) -> str:
     return f"{b.pieces} ({b.single_elements} single){shape}"
 
 
-# Cone ice-breaking ranges (docs/formulas.md §3.4, from ../shared/reference/physics-formulas.md §7.8): breaking
-# length 3-10 h (ISO 19906, as the IceFlex code takes it); load period T = K h / v with K = 4-7 (IEC 61400-3)
-BREAKING_LENGTH_H = (3.0, 10.0)
-PERIOD_K = (4.0, 7.0)
-
-
 def breaking_range_line(c: ConeLoads, sc) -> str:
     """The DEM's breaking length (median length along the drift of the larger pieces freed) and load period
     against the published ranges."""
     h = sc.ice.thickness_m
-    v = float(np.hypot(*sc.ice.drift_m_s[:2]))
     larger = c.broken.elements > 1
     length = float(np.median(c.broken.length_m[larger])) if larger.any() else float("nan")
-    lo, hi = (k * h for k in BREAKING_LENGTH_H)
-    t_lo, t_hi = (k * h / v if v > 0 else float("nan") for k in PERIOD_K)
+    (lo, hi), (t_lo, t_hi) = cone_breaking_ranges(h, float(np.hypot(*sc.ice.drift_m_s[:2])))
     return (f"- breaking length (median length along the drift of the larger pieces freed): {length:.2f} m = "
             f"{length / h:.1f} h, against {BREAKING_LENGTH_H[0]:g}-{BREAKING_LENGTH_H[1]:g} h = {lo:.1f}-{hi:.1f} m; "
             f"load period {c.period_s:.2f} s against K h/v = {t_lo:.1f}-{t_hi:.1f} s (K = "

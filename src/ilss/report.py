@@ -429,7 +429,31 @@ def _breaking_section(ds, starts) -> str:
     body = _png(fig) + (f'<p class="note">{note}. The sheet is followed from frame to frame as the largest cluster of '
                         "bonded elements; a piece is counted in the frame interval in which it left the sheet, with "
                         "the shape it had in it (length along the ice's relative motion, width across it)</p>")
+    if b is not None:
+        body += _cone_ranges(ds, b)
     return _section("breaking", "Ice breaking", body)
+
+
+def _cone_ranges(ds, b) -> str:
+    """For a fixed cone: the DEM's breaking length (median length of the larger pieces) and load period (of the
+    spectrum's peak) beside the published ranges (ilss.empirical.cone_breaking_ranges); '' for other structures."""
+    from .analysis.statistics import signal_stats
+    from .empirical import cone_breaking_ranges
+
+    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
+    if not sc.structures or sc.structures[0].shape.kind != "cone" or sc.structures[0].motion.kind != "fixed":
+        return ""
+    h, v = sc.ice.thickness_m, float(np.hypot(*sc.ice_velocity_h()))
+    (lo, hi), (t_lo, t_hi) = cone_breaking_ranges(h, v)
+    larger = b.elements > 1
+    length = float(np.median(b.length_m[larger])) if larger.any() else math.nan
+    load = ds["structure_force"].values[:, 0] @ load_direction(ds, 0, sc)[0]
+    s = signal_stats(ds["time"].values, load, start_s=b.start_s, end_s=b.end_s)
+    period = 1.0 / s.peak_frequency_Hz if s.peak_frequency_Hz > 0 else math.nan
+    return (f'<p class="note">the cone: breaking length (median length of the larger pieces) {_num(length)} m = '
+            f"{_num(length / h)} h, against 3-10 h = {_num(lo)}-{_num(hi)} m (ISO 19906); load period (the "
+            f"spectrum's peak, resolution {_num(s.frequency_resolution_Hz)} Hz) {_num(period)} s, against K h/v = "
+            f"{_num(t_lo)}-{_num(t_hi)} s with K = 4-7 (IEC 61400-3; docs/formulas.md §3.4)</p>")
 
 
 #: the design-formula table's DEM columns: (header, report_estimates' key)

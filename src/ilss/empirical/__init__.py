@@ -12,7 +12,7 @@ lists each one with its symbols, source and range of validity.
 """
 
 from .common import Estimate
-from .cones import croasdale_load, elastic_plate_cone_load, ralston_load
+from .cones import cone_breaking_ranges, croasdale_load, elastic_plate_cone_load, ralston_load
 from .estimates import (
     StructureEstimates,
     fallback_window_notes,
@@ -28,7 +28,8 @@ from .ships import lindqvist_resistance, riska_resistance
 
 __all__ = [
     "ISO_REFERENCE_STRENGTH_PA", "Estimate", "HullParameters", "PlateEdgeLoad", "StructureEstimates",
-    "afanasev_indentation", "characteristic_length", "croasdale_load", "elastic_plate_cone_load",
+    "afanasev_indentation", "characteristic_length", "cone_breaking_ranges", "croasdale_load",
+    "elastic_plate_cone_load",
     "fallback_window_notes", "floating_plate_edge_load", "hull_parameters", "iso19906_crushing", "korzhavin_load",
     "lindqvist_resistance", "print_formulas", "ralston_load", "report_estimates", "results_estimates",
     "riska_resistance", "scenario_estimates",

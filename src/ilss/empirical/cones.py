@@ -18,6 +18,19 @@ from .plates import characteristic_length, floating_plate_edge_load
 
 #: Ralston's plastic-limit constant for the Tresca yield criterion [-]
 RALSTON_Y = 2.711
+#: a cone's breaking length in ice thicknesses (ISO 19906, as the IceFlex code takes its range) and the load period
+#: T = K h / v (IEC 61400-3): field and model ranges (docs/formulas.md §3.4)
+BREAKING_LENGTH_H = (3.0, 10.0)
+PERIOD_K = (4.0, 7.0)
+
+
+def cone_breaking_ranges(thickness_m: float, speed_m_s: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The published ranges of a cone's breaking length, 3-10 h [m], and of its load period, K h / v with K = 4-7
+    [s] (nan where the ice does not move), for ice h thick moving at v."""
+    h = require("thickness_m", thickness_m, 0, unit="m")
+    v = require("speed_m_s", speed_m_s, 0, low_closed=True, unit="m/s")
+    period = tuple(k * h / v if v > 0 else math.nan for k in PERIOD_K)
+    return (BREAKING_LENGTH_H[0] * h, BREAKING_LENGTH_H[1] * h), period
 
 
 def _slope_and_friction(slope_deg: float, friction: float) -> tuple[float, float]:
