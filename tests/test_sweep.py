@@ -111,7 +111,8 @@ def test_local_sweep_gives_a_dataset_and_a_rerun_runs_nothing(tmp_path, capsys):
         assert np.allclose(saved["resistance_mean"].values, ds["resistance_mean"].values)
         assert list(saved["status"].values.ravel()) == ["complete"] * 4
     files = plot_sweep(ds, tmp_path / "plots")
-    assert [f.name for f in files] == ["resistance_vs_speed_m_s.png"] and files[0].stat().st_size > 1000
+    assert [f.name for f in files] == ["resistance_vs_speed_m_s.png", "resistance_vs_concentration.png"]
+    assert all(f.stat().st_size > 1000 for f in files)
     # a second run finds every case complete and runs none
     mtimes = {p: p.stat().st_mtime_ns for p in out.glob("*/results.nc")}
     assert len(mtimes) == 4

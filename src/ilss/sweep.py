@@ -628,7 +628,8 @@ def collect(sweep: Sweep, outdir, results: dict[str, dict] | None = None) -> xr.
 
 
 def plot_sweep(ds: xr.Dataset, outdir) -> list[Path]:
-    """PNG plots of the mean resistance against speed and against thickness (or the first parameter).
+    """PNG plots of the mean resistance against each numeric parameter but the seed (speed, thickness, concentration,
+    drift, ...; the first parameter where none is numeric).
 
     One curve per combination of the other parameters (e.g. per concentration); over seeds the mean of
     the means, with error bars of their standard deviation.
@@ -641,7 +642,7 @@ def plot_sweep(ds: xr.Dataset, outdir) -> list[Path]:
     if "structure" in mean.dims:
         mean = mean.isel(structure=0)
     dims = [d for d in mean.dims if d != "seed"]
-    xs = [d for d in ("speed_m_s", "thickness_m") if d in dims] or dims[:1]
+    xs = [d for d in dims if np.issubdtype(ds[d].dtype, np.number)] or dims[:1]
     files = []
     for x in xs:
         m = mean.mean("seed", skipna=True) if "seed" in mean.dims else mean
