@@ -364,7 +364,9 @@ def _pressure_section(ds, names, starts) -> str:
 
 
 def _field_section(ds, names, sc) -> str:
-    from matplotlib.collections import EllipseCollection, PolyCollection
+    from matplotlib.collections import EllipseCollection, LineCollection, PolyCollection
+
+    from .empirical.hull import hull_section
 
     nf = ds.sizes.get("frame", 0)
     if nf == 0:
@@ -386,9 +388,10 @@ def _field_section(ds, names, sc) -> str:
         ax.add_collection(EllipseCollection(diameter, diameter, np.zeros_like(diameter), units="xy", offsets=xy,
                                             offset_transform=ax.transData, facecolors="#bcd8ee",
                                             edgecolors="#357", linewidths=0.4))
-        if names:
+        if names:  # the plan, translucent over the ice beneath it, and the section at the water line
             v = verts + (spos[j] - spos[0])[vs]
-            ax.add_collection(PolyCollection(v[tri][:, :, :2], facecolors="0.35", edgecolors="none"))
+            ax.add_collection(PolyCollection(v[tri][:, :, :2], facecolors="0.35", edgecolors="none", alpha=0.15))
+            ax.add_collection(LineCollection(hull_section(v, tri, 0.0), colors="0.15", linewidths=1.2))
         ax.set_xlim(d.x_min, d.x_max)
         ax.set_ylim(d.y_min, d.y_max)
         ax.set_aspect("equal")
@@ -396,7 +399,8 @@ def _field_section(ds, names, sc) -> str:
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
     body = _png(fig) + (f'<p class="note">top view of frames {", ".join(str(j + 1) for j in frames)} of {nf}: '
-                        "floes as circles of their outer diameter, structures in grey</p>")
+                        "floes as circles of their outer diameter; structures in translucent grey (their plan, over "
+                        "the ice beneath them), their section at the water line z = 0 as a dark line</p>")
     return _section("field", "Ice field", body)
 
 
