@@ -700,8 +700,12 @@ def test_a_cones_breaking_length_and_period_beside_their_published_ranges(level_
 
     assert cone_breaking_ranges(0.3, 0.5) == (pytest.approx((0.9, 3.0)), pytest.approx((2.4, 4.2)))
     assert all(math.isnan(t) for t in cone_breaking_ranges(0.3, 0.0)[1])
+    from ilss.analysis.statistics import stats_table, structure_statistics
+
     with xr.open_dataset(level_results, engine="h5netcdf") as ds:
-        text = _cone_ranges(ds, ice_breaking(ds, 0, start_s=0.5))
+        rows = stats_table(structure_statistics(ds, start_s=0.5))
+        resistance = next(r for r in rows if r["quantity"] == "resistance")
+        text = _cone_ranges(ice_breaking(ds, 0, start_s=0.5), resistance, parse_scenario(ds.attrs["scenario"]))
     assert "against 3-10 h = 0.9-3 m (ISO 19906)" in text and "against K h/v = 2.4-4.2 s with K = 4-7" in text
 
 

@@ -404,7 +404,7 @@ def _field_section(ds, names, sc) -> str:
     return _section("field", "Ice field", body)
 
 
-def _breaking_section(ds, starts) -> str:
+def _breaking_section(ds, starts, rows, sc) -> str:
     """Level ice: bonds broken over time, and the pieces freed from the sheet in the steady window."""
     from ilss.analysis.breaking import breaking_summary, has_bonds, ice_breaking
 
@@ -434,30 +434,32 @@ def _breaking_section(ds, starts) -> str:
                         "bonded elements; a piece is counted in the frame interval in which it left the sheet, with "
                         "the shape it had in it (length along the ice's relative motion, width across it)</p>")
     if b is not None:
-        body += _cone_ranges(ds, b)
+        body += _cone_ranges(b, next((r for r in rows if r["quantity"] == "resistance"), None), sc)
     return _section("breaking", "Ice breaking", body)
 
 
-def _cone_ranges(ds, b) -> str:
-    """For a fixed cone: the DEM's breaking length (median length of the larger pieces) and load period (of the
-    spectrum's peak) beside the published ranges (ilss.empirical.cone_breaking_ranges); '' for other structures."""
-    from .analysis.statistics import signal_stats
+def _cone_ranges(b, resistance: dict | None, sc) -> str:
+    """For a fixed cone: the DEM's breaking length (median length of the larger pieces, from b) and load period (the
+    spectrum's peak of its statistics row, resistance) beside the published ranges (ilss.empirical.
+    cone_breaking_ranges); '' for other structures."""
     from .empirical import cone_breaking_ranges
+    from .empirical.cones import BREAKING_LENGTH_H, PERIOD_K
 
-    sc = parse_scenario(ds.attrs["scenario"], "results scenario")
-    if not sc.structures or sc.structures[0].shape.kind != "cone" or sc.structures[0].motion.kind != "fixed":
+    if (resistance is None or not sc.structures or sc.structures[0].shape.kind != "cone"
+            or sc.structures[0].motion.kind != "fixed"):
         return ""
-    h, v = sc.ice.thickness_m, float(np.hypot(*sc.ice_velocity_h()))
-    (lo, hi), (t_lo, t_hi) = cone_breaking_ranges(h, v)
+    h = sc.ice.thickness_m
+    (lo, hi), (t_lo, t_hi) = cone_breaking_ranges(h, float(np.hypot(*sc.ice_velocity_h())))
     larger = b.elements > 1
     length = float(np.median(b.length_m[larger])) if larger.any() else math.nan
-    load = ds["structure_force"].values[:, 0] @ load_direction(ds, 0, sc)[0]
-    s = signal_stats(ds["time"].values, load, start_s=b.start_s, end_s=b.end_s)
-    period = 1.0 / s.peak_frequency_Hz if s.peak_frequency_Hz > 0 else math.nan
+    f = resistance["peak_frequency_Hz"]
+    period = 1.0 / f if f > 0 else math.nan
     return (f'<p class="note">the cone: breaking length (median length of the larger pieces) {_num(length)} m = '
-            f"{_num(length / h)} h, against 3-10 h = {_num(lo)}-{_num(hi)} m (ISO 19906); load period (the "
-            f"spectrum's peak, resolution {_num(s.frequency_resolution_Hz)} Hz) {_num(period)} s, against K h/v = "
-            f"{_num(t_lo)}-{_num(t_hi)} s with K = 4-7 (IEC 61400-3; docs/formulas.md §3.4)</p>")
+            f"{_num(length / h)} h, against {_num(BREAKING_LENGTH_H[0])}-{_num(BREAKING_LENGTH_H[1])} h = "
+            f"{_num(lo)}-{_num(hi)} m (ISO 19906); load period (the spectrum's peak, resolution "
+            f"{_num(resistance['frequency_resolution_Hz'])} Hz) {_num(period)} s, against K h/v = {_num(t_lo)}-"
+            f"{_num(t_hi)} s with K = {_num(PERIOD_K[0])}-{_num(PERIOD_K[1])} (IEC 61400-3; docs/formulas.md §3.4)"
+            "</p>")
 
 
 #: the design-formula table's DEM columns: (header, report_estimates' key)
@@ -514,8 +516,8 @@ def build_report(results, out_html, start_s: float | None = None) -> Path:
         step_peaks = {r.structure: r.peak_N for r in ice_resistance(ds, start_s)} if names else {}
         parts = [_scenario_section(sc), _histories_section(ds, names, starts), _statistics_section(rows, step_peaks),
                  _spectrum_section(ds, names, starts, sc), _pressure_section(ds, names, starts),
-                 _field_section(ds, names, sc), _breaking_section(ds, starts), _formulas_section(ds, sc, start_s),
-                 _run_section(ds)]
+                 _field_section(ds, names, sc), _breaking_section(ds, starts, rows, sc),
+                 _formulas_section(ds, sc, start_s), _run_section(ds)]
     finally:
         if opened:
             ds.close()
